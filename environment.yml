@@ -1,0 +1,19 @@
+# Conda environment equivalent to `pip install -e '.[dev]'` (conda-forge names).
+# Keep in step with pyproject.toml.  Conda cannot be reached on the project's
+# build machines; the Makefile uses a venv and PyPI.
+name: wingctl
+channels:
+  - conda-forge
+dependencies:
+  - python>=3.11
+  - control>=0.10.2
+  - numpy>=1.26
+  - scipy>=1.11
+  - matplotlib>=3.8
+  # dev
+  - pytest>=8
+  - ruff>=0.6
+  - hypothesis>=6.100
+  - pip
+  - pip:
+      - -e .

@@ -1,0 +1,136 @@
+"""Reading and writing the CSV files wingctl exchanges with its users.
+
+Every reader checks the header and every value and raises
+:class:`CSVFormatError` (a :class:`ValueError`) naming the file, the line
+and the problem: nothing malformed is silently skipped.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["CSVFormatError", "read_columns", "read_time_series", "write_columns"]
+
+
+class CSVFormatError(ValueError):
+    """A CSV file with a missing column, a bad number or a bad time axis."""
+
+
+def read_columns(
+    path: str | Path, required: Sequence[str], optional: Sequence[str] = ()
+) -> dict[str, np.ndarray]:
+    """Read named numeric columns from a CSV file with a header line.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file.
+    required : sequence of str
+        Columns that must be present.
+    optional : sequence of str
+        Columns read when present.
+
+    Returns
+    -------
+    dict of str to ndarray
+        One float array per column found.
+
+    Raises
+    ------
+    CSVFormatError
+        Missing file or column, unknown extra column, empty file, a row of the
+        wrong length, or a value that is not a finite number (with its line).
+    """
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8-sig")
+    except FileNotFoundError:
+        raise CSVFormatError(f"{path}: file not found") from None
+    except UnicodeDecodeError as exc:
+        raise CSVFormatError(f"{path}: not a UTF-8 text file ({exc.reason})") from None
+    rows = list(csv.reader(text.splitlines()))
+    if not rows or not any(cell.strip() for cell in rows[0]):
+        raise CSVFormatError(
+            f"{path}: empty file; expected a header line with {', '.join(required)}"
+        )
+    header = [h.strip() for h in rows[0]]
+    missing = [c for c in required if c not in header]
+    if missing:
+        raise CSVFormatError(
+            f"{path}, line 1: missing column(s) {', '.join(missing)}; header is {','.join(header)}"
+        )
+    known = set(required) | set(optional)
+    extra = [h for h in header if h not in known]
+    if extra:
+        raise CSVFormatError(
+            f"{path}, line 1: unknown column(s) {', '.join(extra)}; "
+            f"expected {', '.join([*required, *optional])}"
+        )
+    if len(set(header)) != len(header):
+        raise CSVFormatError(f"{path}, line 1: duplicated column in {','.join(header)}")
+    data: dict[str, list[float]] = {h: [] for h in header}
+    for lineno, row in enumerate(rows[1:], start=2):
+        if not row or all(not cell.strip() for cell in row):
+            continue
+        if len(row) != len(header):
+            raise CSVFormatError(
+                f"{path}, line {lineno}: {len(row)} values, expected "
+                f"{len(header)} ({','.join(header)})"
+            )
+        for name, cell in zip(header, row, strict=True):
+            try:
+                value = float(cell)
+            except ValueError:
+                raise CSVFormatError(
+                    f"{path}, line {lineno}: {name} = {cell.strip()!r} is not a number"
+                ) from None
+            if not math.isfinite(value):
+                raise CSVFormatError(
+                    f"{path}, line {lineno}: {name} = {cell.strip()!r} is not finite"
+                )
+            data[name].append(value)
+    if not data[header[0]]:
+        raise CSVFormatError(f"{path}: no data rows after the header")
+    return {k: np.asarray(v, dtype=float) for k, v in data.items()}
+
+
+def read_time_series(path: str | Path, value: str, min_rows: int = 2) -> dict[str, np.ndarray]:
+    """Read a ``t,<value>`` CSV file; t in s, strictly increasing.
+
+    Raises
+    ------
+    CSVFormatError
+        As :func:`read_columns`, plus fewer than ``min_rows`` samples or a time
+        that does not increase (with its line).
+    """
+    cols = read_columns(path, ["t", value])
+    t = cols["t"]
+    if t.size < min_rows:
+        raise CSVFormatError(f"{path}: {t.size} sample(s); at least {min_rows} are needed")
+    bad = np.flatnonzero(np.diff(t) <= 0.0)
+    if bad.size:
+        i = int(bad[0]) + 1
+        raise CSVFormatError(
+            f"{path}, line {i + 2}: t = {t[i]!r} s does not increase "
+            f"(previous t = {t[i - 1]!r} s); time must be strictly increasing"
+        )
+    return cols
+
+
+def write_columns(path: str | Path, columns: dict[str, Sequence[float]]) -> None:
+    """Write equally long numeric columns as CSV with a header (repr precision)."""
+    names = list(columns)
+    arrays = [np.asarray(columns[n], dtype=float) for n in names]
+    n = {a.shape for a in arrays}
+    if len(n) != 1:
+        raise ValueError(f"columns have different lengths: {sorted(n)}")
+    with open(path, "w", newline="", encoding="utf-8") as fh:
+        w = csv.writer(fh, lineterminator="\n")
+        w.writerow(names)
+        for row in zip(*arrays, strict=True):
+            w.writerow([repr(float(v)) for v in row])

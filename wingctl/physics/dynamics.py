@@ -1,0 +1,105 @@
+"""The wing's equation of motion, Eq. (wingdynamicsform), as plain numpy.
+
+    M(theta) theta'' + 1/2 M'(theta) theta'^2 + k theta
+        + n_tubes k_a(P) (theta - theta_nat) + D theta' + tau_l(theta, alpha) = 0
+
+:class:`WingModel` precomputes every constant once and evaluates the
+acceleration and its analytic partial derivatives with plain arithmetic, so
+the same code serves floats (the ODE inner loop) and arrays (grids).  The
+python-control blocks, the observer and the fast simulation path all call it.
+"""
+
+from __future__ import annotations
+
+from ..params import WingParams
+from .mass import MassModel
+from .stiffness import damping, tail_stiffness, tube_stiffness_poly
+
+__all__ = ["WingModel"]
+
+
+def _horner(coeffs, x):
+    out = 0.0
+    for c in coeffs:
+        out = out * x + c
+    return out
+
+
+class WingModel:
+    """Precomputed PCC + lift dynamics of one wing.
+
+    Parameters
+    ----------
+    params : WingParams
+        The wing.
+
+    Examples
+    --------
+    >>> from wingctl import WingParams
+    >>> from wingctl.physics.dynamics import WingModel
+    >>> from wingctl.physics.statics import equilibrium_theta
+    >>> m = WingModel(WingParams())
+    >>> theta = float(equilibrium_theta(53582.0, 0.0, m.params))
+    >>> bool(abs(m.accel(theta, 0.0, 53582.0, 0.0)) < 1e-9)   # at rest in equilibrium
+    True
+    """
+
+    def __init__(self, params: WingParams) -> None:
+        self.params = params
+        self.mass = MassModel(params)
+        self.k = tail_stiffness(params)
+        ka = tube_stiffness_poly(params) * params.n_tubes
+        self._nka = tuple(float(c) for c in ka)  # n k_a(P)
+        self._dnka = tuple(
+            float(c) * p for c, p in zip(ka[:-1], range(len(ka) - 1, 0, -1), strict=True)
+        )
+        self.D = damping(params)
+        self.theta_nat = params.theta_nat
+        self.F = (params.F_theta, params.F_alpha, params.F_0)
+        self.tau = (params.tau_theta, params.tau_alpha, params.tau_0)
+
+    def n_k_a(self, P):
+        """Total tube stiffness n_tubes k_a(P), N m/rad."""
+        return _horner(self._nka, P)
+
+    def lift(self, theta, alpha):
+        """Lift force F_l(theta, alpha), N (Eq. flexpanded)."""
+        Ft, Fa, F0 = self.F
+        return Ft * theta + Fa * alpha + F0
+
+    def lift_torque(self, theta, alpha):
+        """Lift torque tau_l(theta, alpha), N m (Eq. tlexpanded)."""
+        tt, ta, t0 = self.tau
+        return tt * theta + ta * alpha + t0
+
+    def generalized_force(self, theta, theta_dot, P, alpha, dM):
+        """Everything but the inertia: 1/2 M' theta'^2 + K + K_a + D theta' + tau_l, N m."""
+        return (
+            0.5 * dM * theta_dot * theta_dot
+            + self.k * theta
+            + self.n_k_a(P) * (theta - self.theta_nat)
+            + self.D * theta_dot
+            + self.lift_torque(theta, alpha)
+        )
+
+    def accel(self, theta, theta_dot, P, alpha):
+        """Angular acceleration theta'', rad/s^2 (Eq. state)."""
+        M, dM, _ = self.mass.scalar(theta)
+        return -self.generalized_force(theta, theta_dot, P, alpha, dM) / M
+
+    def accel_partials(self, theta, theta_dot, P, alpha):
+        """theta'' and its partial derivatives.
+
+        Returns
+        -------
+        a, da_dtheta, da_dtheta_dot, da_dP, da_dalpha
+            rad/s^2, 1/s^2, 1/s, rad/(s^2 Pa), 1/s^2.
+        """
+        M, dM, d2M = self.mass.scalar(theta)
+        nka = self.n_k_a(P)
+        a = -self.generalized_force(theta, theta_dot, P, alpha, dM) / M
+        dN_dth = 0.5 * d2M * theta_dot * theta_dot + self.k + nka + self.tau[0]
+        dN_dthd = dM * theta_dot + self.D
+        dN_dP = _horner(self._dnka, P) * (theta - self.theta_nat)
+        # a = -N/M  =>  da/dtheta = -(dN/dtheta + a M')/M
+        return (a, -(dN_dth + a * dM) / M, -dN_dthd / M, -dN_dP / M, -self.tau[1] / M)

@@ -3,12 +3,27 @@
 from __future__ import annotations
 
 import control as ct
-import numpy as np
 
 from ..params import WingParams
-from ._common import guard, resolve
+from ._common import Kernel, make_block, resolve
 
-__all__ = ["actuator"]
+__all__ = ["ActuatorKernel", "actuator"]
+
+
+class ActuatorKernel(Kernel):
+    """``dP/dt = (P_cmd - P)/tau_p``; output P."""
+
+    nstates = 1
+    feedthrough = False
+
+    def __init__(self, tau_p: float) -> None:
+        self.tau_p = tau_p
+
+    def f(self, x, u):
+        return [(u[0] - x[0]) / self.tau_p]
+
+    def g(self, x, u):
+        return [x[0]]
 
 
 def actuator(params: WingParams | None = None, name: str = "actuator") -> ct.NonlinearIOSystem:
@@ -39,14 +54,6 @@ def actuator(params: WingParams | None = None, name: str = "actuator") -> ct.Non
     (['P_cmd'], ['P'])
     """
     p = resolve(params)
-    tau_p = p.tau_p
-    check = guard(name)
-
-    def updfcn(t, x, u, prm):
-        check(prm)
-        return np.array([(u[0] - x[0]) / tau_p])
-
-    def outfcn(t, x, u, prm):
-        return np.array([x[0]])
-
-    return ct.nlsys(updfcn, outfcn, inputs=["P_cmd"], states=["P"], outputs=["P"], name=name)
+    return make_block(
+        ActuatorKernel(p.tau_p), inputs=["P_cmd"], states=["P"], outputs=["P"], name=name
+    )

@@ -3,13 +3,28 @@
 from __future__ import annotations
 
 import control as ct
-import numpy as np
 
 from ..params import WingParams
 from ..physics.dynamics import WingModel
-from ._common import guard, resolve
+from ._common import Kernel, make_block, resolve
 
-__all__ = ["wing"]
+__all__ = ["WingKernel", "wing"]
+
+
+class WingKernel(Kernel):
+    """States [theta, theta_dot], inputs [P, alpha], outputs [theta, F_l]."""
+
+    nstates = 2
+    feedthrough = True  # F_l depends on alpha
+
+    def __init__(self, model: WingModel) -> None:
+        self.model = model
+
+    def f(self, x, u):
+        return [x[1], self.model.accel(x[0], x[1], u[0], u[1])]
+
+    def g(self, x, u):
+        return [x[0], self.model.lift(x[0], u[1])]
 
 
 def wing(params: WingParams | None = None, name: str = "wing") -> ct.NonlinearIOSystem:
@@ -40,25 +55,10 @@ def wing(params: WingParams | None = None, name: str = "wing") -> ct.NonlinearIO
     (['P', 'alpha'], ['theta', 'theta_dot'], ['theta', 'F_l'])
     """
     p = resolve(params)
-    model = WingModel(p)
-    accel, lift = model.accel, model.lift
-    check = guard(name)
-
-    def updfcn(t, x, u, prm):
-        check(prm)
-        th, thd = float(x[0]), float(x[1])
-        return np.array([thd, accel(th, thd, float(u[0]), float(u[1]))])
-
-    def outfcn(t, x, u, prm):
-        th = float(x[0])
-        return np.array([th, lift(th, float(u[1]))])
-
-    sys = ct.nlsys(
-        updfcn,
-        outfcn,
+    return make_block(
+        WingKernel(WingModel(p)),
         inputs=["P", "alpha"],
         states=["theta", "theta_dot"],
         outputs=["theta", "F_l"],
         name=name,
     )
-    return sys

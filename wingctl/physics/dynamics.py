@@ -12,6 +12,7 @@ python-control blocks, the observer and the fast simulation path all call it.
 from __future__ import annotations
 
 from ..params import WingParams
+from .lift import lift_force, lift_torque
 from .mass import MassModel
 from .stiffness import damping, tail_stiffness, tube_stiffness_poly
 
@@ -55,8 +56,7 @@ class WingModel:
         )
         self.D = damping(params)
         self.theta_nat = params.theta_nat
-        self.F = (params.F_theta, params.F_alpha, params.F_0)
-        self.tau = (params.tau_theta, params.tau_alpha, params.tau_0)
+        self.tau_theta, self.tau_alpha = params.tau_theta, params.tau_alpha
 
     def n_k_a(self, P):
         """Total tube stiffness n_tubes k_a(P), N m/rad."""
@@ -64,13 +64,11 @@ class WingModel:
 
     def lift(self, theta, alpha):
         """Lift force F_l(theta, alpha), N (Eq. flexpanded)."""
-        Ft, Fa, F0 = self.F
-        return Ft * theta + Fa * alpha + F0
+        return lift_force(theta, alpha, self.params)
 
     def lift_torque(self, theta, alpha):
         """Lift torque tau_l(theta, alpha), N m (Eq. tlexpanded)."""
-        tt, ta, t0 = self.tau
-        return tt * theta + ta * alpha + t0
+        return lift_torque(theta, alpha, self.params)
 
     def generalized_force(self, theta, theta_dot, P, alpha, dM):
         """Everything but the inertia: 1/2 M' theta'^2 + K + K_a + D theta' + tau_l, N m."""
@@ -98,8 +96,8 @@ class WingModel:
         M, dM, d2M = self.mass.scalar(theta)
         nka = self.n_k_a(P)
         a = -self.generalized_force(theta, theta_dot, P, alpha, dM) / M
-        dN_dth = 0.5 * d2M * theta_dot * theta_dot + self.k + nka + self.tau[0]
+        dN_dth = 0.5 * d2M * theta_dot * theta_dot + self.k + nka + self.tau_theta
         dN_dthd = dM * theta_dot + self.D
         dN_dP = _horner(self._dnka, P) * (theta - self.theta_nat)
         # a = -N/M  =>  da/dtheta = -(dN/dtheta + a M')/M
-        return (a, -(dN_dth + a * dM) / M, -dN_dthd / M, -dN_dP / M, -self.tau[1] / M)
+        return (a, -(dN_dth + a * dM) / M, -dN_dthd / M, -dN_dP / M, -self.tau_alpha / M)

@@ -17,8 +17,8 @@ coefficients:
     mu_j = int_0^1 m(s) s^j ds.
 
 The series is entire (no singularity at theta = 0 or anywhere), even in
-theta, and converges factorially: 20 terms are exact to double precision for
-|theta| <= 2 pi.  M', M'' follow by differentiating term by term.  No
+theta, and converges factorially: 16 terms are exact to double precision for
+|theta| <= pi.  M', M'' follow by differentiating term by term.  No
 quadrature is done at run time.
 """
 
@@ -34,8 +34,9 @@ from ..params import WingParams
 
 __all__ = ["MassModel", "mass_series"]
 
-#: Number of theta^2 terms kept; exact to double precision for |theta| <= 2 pi.
-N_TERMS = 20
+#: Number of theta^2 terms kept: the first neglected term is below 1e-16 of
+#: M for |theta| <= pi (and 1e-9 at 2 pi).
+N_TERMS = 16
 
 
 def _moments(params: WingParams, j_max: int) -> np.ndarray:
@@ -87,7 +88,7 @@ class MassModel:
         Wing parameters; the coefficients are computed once here.
     n_terms : int
         Terms of the series in theta^2 (default exact to double precision for
-        |theta| <= 2 pi).
+        |theta| <= pi).
 
     Examples
     --------

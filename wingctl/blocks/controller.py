@@ -1,0 +1,127 @@
+"""The curvature PI controller with pressure saturation and anti-windup (Sec. III-B)."""
+
+from __future__ import annotations
+
+import math
+
+import control as ct
+
+from ..params import WingParams
+from ._common import Kernel, make_block, resolve
+
+__all__ = ["PIKernel", "pi_controller"]
+
+
+class PIKernel(Kernel):
+    """PI law with saturation and back-calculation, in plain numpy.
+
+    State ``P_i`` is the integral action in Pa.  With ``e = theta_ref -
+    theta_meas`` and the unsaturated command ``v = kp e + P_i``::
+
+        P_cmd  = clip(v, P_min, P_max)
+        P_i'   = ki e + kt (P_cmd - v)
+
+    While the command is inside the limits the second term is zero (plain
+    PI).  At a limit it bleeds the integrator back at rate kt (1/s) so it
+    tracks the limit instead of winding up.  This back-calculation scheme is
+    continuous in the state, which implicit (BDF/LSODA) solvers need. The
+    alternative, conditional integration (clamping), switches the integrator
+    on and off at the limit, and that discontinuity makes implicit solvers
+    chatter along it with tiny steps.
+    """
+
+    nstates = 1
+    feedthrough = True
+
+    def __init__(self, kp: float, ki: float, kt: float, P_min: float, P_max: float) -> None:
+        self.kp, self.ki, self.kt = kp, ki, kt
+        self.P_min, self.P_max = P_min, P_max
+
+    def command(self, P_i: float, theta_ref: float, theta_meas: float) -> tuple[float, float]:
+        """(P_cmd, unsaturated v), Pa."""
+        v = self.kp * (theta_ref - theta_meas) + P_i
+        return min(max(v, self.P_min), self.P_max), v
+
+    def f(self, x, u):
+        """[dP_i/dt] in Pa/s, for x = [P_i], u = [theta_ref, theta_meas]."""
+        P_cmd, v = self.command(x[0], u[0], u[1])
+        return [self.ki * (u[0] - u[1]) + self.kt * (P_cmd - v)]
+
+    def g(self, x, u):
+        return [self.command(x[0], u[0], u[1])[0]]
+
+    def steady_integral(self, P_cmd: float, theta_ref: float, theta_meas: float) -> float:
+        """The integral state that is at rest with these signals and this command, Pa.
+
+        Inside the limits ``P_i = P_cmd - kp e`` with ``e = 0``; at a limit,
+        ``ki e + kt (P_cmd - v) = 0`` gives ``v = P_cmd + ki e / kt``.
+        """
+        e = theta_ref - theta_meas
+        if self.P_min < P_cmd < self.P_max or self.kt == 0.0:
+            return P_cmd - self.kp * e
+        return P_cmd + (self.ki / self.kt - self.kp) * e
+
+
+def pi_controller(
+    params: WingParams | None = None,
+    kp: float | None = None,
+    ki: float | None = None,
+    P_min: float | None = None,
+    P_max: float | None = None,
+    kt: float | None = None,
+    name: str = "controller",
+) -> ct.NonlinearIOSystem:
+    """PI controller steering the measured curvature to the reference by commanding pressure.
+
+    Parameters
+    ----------
+    params : WingParams, optional
+        Source of the defaults (the paper's: kp = ki = 5e5, limits 0-80 kPa).
+    kp : float, optional
+        Proportional gain, Pa/rad, >= 0.
+    ki : float, optional
+        Integral gain, Pa/(rad s), >= 0.
+    P_min, P_max : float, optional
+        Command saturation, Pa, ``P_min < P_max``.
+    kt : float, optional
+        Anti-windup tracking gain, 1/s, >= 0 (0 disables anti-windup).
+    name : str
+        System name.
+
+    Returns
+    -------
+    control.NonlinearIOSystem
+        Inputs ``theta_ref`` (rad), ``theta_meas`` (rad); state ``P_i`` (Pa,
+        the integral action); output ``P_cmd`` (Pa).  See :class:`PIKernel`
+        for the saturation and back-calculation scheme.
+
+    Notes
+    -----
+    With ``kp / ki = tau_p`` (the paper's gains and 1 s actuator), the PI zero
+    at -ki/kp cancels the actuator pole at -1/tau_p.
+
+    Examples
+    --------
+    >>> import wingctl
+    >>> c = wingctl.pi_controller()
+    >>> c.input_labels, c.state_labels, c.output_labels
+    (['theta_ref', 'theta_meas'], ['P_i'], ['P_cmd'])
+    """
+    p = resolve(params)
+    kp = p.kp if kp is None else kp
+    ki = p.ki if ki is None else ki
+    kt = p.kt if kt is None else kt
+    P_min = p.P_min if P_min is None else P_min
+    P_max = p.P_max if P_max is None else P_max
+    for label, v in (("kp", kp), ("ki", ki), ("kt", kt)):
+        if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v) or v < 0:
+            raise ValueError(f"{label} = {v!r} must be a finite number >= 0")
+    for label, v in (("P_min", P_min), ("P_max", P_max)):
+        if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
+            raise ValueError(f"{label} = {v!r} Pa must be a finite number")
+    if not P_min < P_max:
+        raise ValueError(f"P_min = {P_min!r} Pa must be below P_max = {P_max!r} Pa")
+    kernel = PIKernel(float(kp), float(ki), float(kt), float(P_min), float(P_max))
+    return make_block(
+        kernel, inputs=["theta_ref", "theta_meas"], states=["P_i"], outputs=["P_cmd"], name=name
+    )

@@ -1,0 +1,260 @@
+"""The extended-state disturbance observer: a continuous-time EKF (Sec. III-A).
+
+The estimate x = [theta, theta_dot, alpha] follows the wing model with
+alpha' = 0 (Eq. extendedstate), corrected by the e-skin measurement
+(Eq. ekf).  The covariance Sigma (the paper's P, renamed: P is the pressure)
+follows the Kalman-Bucy Riccati equation (Eqs. K, P):
+
+    x_hat' = f(x_hat, P) + K (theta_meas - theta_hat),   K = Sigma C^T / R,
+    Sigma' = A Sigma + Sigma A^T + Q - Sigma C^T C Sigma / R,
+
+with C = [1, 0, 0] and A = df/dx evaluated analytically at the estimate.
+Sigma is symmetric, so only its six unique entries are states; they are
+ordered Sigma_00, Sigma_01, Sigma_02, Sigma_11, Sigma_12, Sigma_22.
+
+A NaN measurement (a dropped e-skin sample) switches the correction off:
+the estimate and covariance are predicted only, so no NaN reaches them.
+"""
+
+from __future__ import annotations
+
+import math
+
+import control as ct
+import numpy as np
+import scipy.linalg
+
+from ..params import WingParams
+from ..physics.dynamics import WingModel
+from ._common import Kernel, make_block, resolve
+
+__all__ = [
+    "DEFAULT_P0",
+    "EKFKernel",
+    "covariance_from_states",
+    "covariance_to_states",
+    "observer",
+    "steady_covariance",
+]
+
+#: Default initial covariance of [theta, theta_dot, alpha]: curvature known to
+#: 0.02 rad (the e-skin reads it), rate to 0.5 rad/s, angle of attack to
+#: 0.5 rad (about 29 deg): a wing at rest in an unknown flow.  The paper
+#: gives none.
+DEFAULT_P0 = np.diag([0.02**2, 0.5**2, 0.5**2])
+
+_IU = (np.array([0, 0, 0, 1, 1, 2]), np.array([0, 1, 2, 1, 2, 2]))
+STATE_NAMES = [
+    "theta_hat",
+    "theta_dot_hat",
+    "alpha_hat",
+    "Sigma_00",
+    "Sigma_01",
+    "Sigma_02",
+    "Sigma_11",
+    "Sigma_12",
+    "Sigma_22",
+]
+
+
+def covariance_to_states(sigma: np.ndarray) -> np.ndarray:
+    """The six unique entries of a symmetric 3x3 covariance, in state order."""
+    sigma = np.asarray(sigma, dtype=float)
+    return sigma[..., _IU[0], _IU[1]]
+
+
+def covariance_from_states(s: np.ndarray) -> np.ndarray:
+    """Rebuild the symmetric covariance(s) from six unique entries (last axis)."""
+    s = np.asarray(s, dtype=float)
+    out = np.empty((*s.shape[:-1], 3, 3))
+    out[..., _IU[0], _IU[1]] = s
+    out[..., _IU[1], _IU[0]] = s
+    return out
+
+
+def _check_covariances(Q, R, P0) -> tuple[np.ndarray, float, np.ndarray]:
+    Q = np.asarray(Q, dtype=float)
+    if Q.shape == (3,):
+        Q = np.diag(Q)
+    if Q.shape != (3, 3) or not np.all(np.isfinite(Q)):
+        raise ValueError(f"Q must be a finite 3x3 matrix (or its diagonal), got shape {Q.shape}")
+    if not np.allclose(Q, Q.T, rtol=0, atol=1e-12 * max(1.0, np.abs(Q).max())):
+        raise ValueError("Q must be symmetric; got an asymmetric matrix")
+    if np.linalg.eigvalsh(Q).min() < -1e-12 * max(1.0, np.abs(Q).max()):
+        raise ValueError(
+            f"Q must be positive semi-definite; its smallest eigenvalue is "
+            f"{np.linalg.eigvalsh(Q).min():.3g}"
+        )
+    R = float(R)
+    if not (math.isfinite(R) and R > 0.0):
+        raise ValueError(f"R = {R!r} rad^2 s must be finite and > 0")
+    P0 = np.asarray(P0, dtype=float)
+    if P0.shape == (3,):
+        P0 = np.diag(P0)
+    if P0.shape != (3, 3) or not np.all(np.isfinite(P0)) or not np.allclose(P0, P0.T):
+        raise ValueError("P0 must be a finite symmetric 3x3 matrix (or its diagonal)")
+    if np.linalg.eigvalsh(P0).min() <= 0.0:
+        raise ValueError(
+            f"P0 must be positive definite; its smallest eigenvalue is "
+            f"{np.linalg.eigvalsh(P0).min():.3g}"
+        )
+    return 0.5 * (Q + Q.T), R, 0.5 * (P0 + P0.T)
+
+
+class EKFKernel(Kernel):
+    """The observer's right-hand side and output in plain numpy (no python-control).
+
+    Parameters
+    ----------
+    model : WingModel
+        The wing model the observer believes in.
+    Q : ndarray (3, 3)
+        Process-noise covariance.
+    R : float
+        Measurement-noise covariance, rad^2 s.
+    """
+
+    nstates = 9
+    feedthrough = False
+
+    def __init__(self, model: WingModel, Q: np.ndarray, R: float) -> None:
+        self.model = model
+        self.Q = Q
+        self.R = R
+        self._q = tuple(float(v) for v in covariance_to_states(Q))
+        self._inv_r = 1.0 / R
+
+    def system_matrix(self, theta, theta_dot, P, alpha) -> np.ndarray:
+        """A = df/dx of the extended model at an estimate (Eq. P), 3x3."""
+        _, a_th, a_thd, _, a_al = self.model.accel_partials(theta, theta_dot, P, alpha)
+        return np.array([[0.0, 1.0, 0.0], [a_th, a_thd, a_al], [0.0, 0.0, 0.0]])
+
+    def f(self, x, u):
+        """d/dt of [theta_hat, theta_dot_hat, alpha_hat, Sigma (6)]; u = [theta_meas, P]."""
+        th, thd, al, s00, s01, s02, s11, s12, s22 = x
+        y, P = u
+        a, a_th, a_thd, _, a_al = self.model.accel_partials(th, thd, P, al)
+        q00, q01, q02, q11, q12, q22 = self._q
+        ir = self._inv_r
+        # row 1 of A Sigma (rows 0 and 2 are Sigma's row 1 and zero)
+        r0 = a_th * s00 + a_thd * s01 + a_al * s02
+        r1 = a_th * s01 + a_thd * s11 + a_al * s12
+        r2 = a_th * s02 + a_thd * s12 + a_al * s22
+        d = [
+            thd,
+            a,
+            0.0,
+            2.0 * s01 + q00,
+            s11 + r0 + q01,
+            s12 + q02,
+            2.0 * r1 + q11,
+            r2 + q12,
+            q22,
+        ]
+        if y == y:  # a measurement (NaN = dropped sample: predict only)
+            e = y - th
+            d[0] += s00 * ir * e
+            d[1] += s01 * ir * e
+            d[2] += s02 * ir * e
+            d[3] -= s00 * s00 * ir
+            d[4] -= s00 * s01 * ir
+            d[5] -= s00 * s02 * ir
+            d[6] -= s01 * s01 * ir
+            d[7] -= s01 * s02 * ir
+            d[8] -= s02 * s02 * ir
+        return d
+
+    def g(self, x, u):
+        return [x[0], x[1], x[2]]
+
+    def gain(self, x) -> np.ndarray:
+        """Kalman gain K = Sigma C^T / R at a state vector, shape (3,)."""
+        return np.asarray(x, float)[3:6] * self._inv_r
+
+
+def steady_covariance(
+    params: WingParams, theta: float, P: float, alpha: float, Q=None, R: float | None = None
+) -> np.ndarray:
+    """Steady-state EKF covariance at an equilibrium (the CARE solution), 3x3.
+
+    Solves ``A S + S A^T + Q - S C^T C S / R = 0`` with A the extended model's
+    Jacobian at (theta, theta_dot = 0, alpha) and pressure P.
+    """
+    p = resolve(params)
+    Q, R, _ = _check_covariances(p.Q if Q is None else Q, p.R if R is None else R, DEFAULT_P0)
+    kernel = EKFKernel(WingModel(p), Q, R)
+    A = kernel.system_matrix(theta, 0.0, P, alpha)
+    C = np.array([[1.0, 0.0, 0.0]])
+    S = scipy.linalg.solve_continuous_are(A.T, C.T, Q, np.array([[R]]))
+    return 0.5 * (S + S.T)
+
+
+def observer(
+    params: WingParams | None = None,
+    Q=None,
+    R: float | None = None,
+    P0=None,
+    name: str = "observer",
+) -> ct.NonlinearIOSystem:
+    """Extended Kalman filter estimating curvature, rate and angle of attack.
+
+    Parameters
+    ----------
+    params : WingParams, optional
+        The wing model the observer uses (default: the paper's).
+    Q : array_like, optional
+        Process-noise covariance of [theta, theta_dot, alpha], 3x3 symmetric
+        positive semi-definite or its diagonal (rad^2/s, rad^2/s^3,
+        rad^2/s).  Default ``params.Q`` (the paper's diag(1e-2, 1e-2, 1)).
+    R : float, optional
+        E-skin noise covariance, rad^2 s, > 0.  Default ``params.R`` (1e-6).
+    P0 : array_like, optional
+        Initial covariance, symmetric positive definite (or its diagonal);
+        default :data:`DEFAULT_P0`.  Used by ``default_state``.
+    name : str
+        System name.
+
+    Returns
+    -------
+    control.NonlinearIOSystem
+        Inputs ``theta_meas`` (rad), ``P`` (Pa); states ``theta_hat``,
+        ``theta_dot_hat``, ``alpha_hat`` and the six ``Sigma_ij``; outputs
+        ``theta_hat`` (rad), ``theta_dot_hat`` (rad/s), ``alpha_hat`` (rad).
+        Attributes: ``kernel`` (:class:`EKFKernel`), ``P0`` and
+        ``default_state(theta_hat=0, theta_dot_hat=0, alpha_hat=0)``.
+
+    Notes
+    -----
+    At a steady state the alpha row of the Riccati equation reduces to
+    Sigma_02^2 / R = Q_22, so the steady alpha gain is sqrt(Q_22 / R)
+    (1000 1/s with the paper's tuning), whatever the wing.
+
+    Examples
+    --------
+    >>> import wingctl
+    >>> obs = wingctl.observer()
+    >>> obs.input_labels, obs.output_labels
+    (['theta_meas', 'P'], ['theta_hat', 'theta_dot_hat', 'alpha_hat'])
+    """
+    p = resolve(params)
+    Q, R, P0 = _check_covariances(
+        p.Q if Q is None else Q, p.R if R is None else R, DEFAULT_P0 if P0 is None else P0
+    )
+    kernel = EKFKernel(WingModel(p), Q, R)
+    sys = make_block(
+        kernel,
+        inputs=["theta_meas", "P"],
+        states=STATE_NAMES,
+        outputs=["theta_hat", "theta_dot_hat", "alpha_hat"],
+        name=name,
+    )
+    sys.P0 = P0
+
+    def default_state(
+        theta_hat: float = 0.0, theta_dot_hat: float = 0.0, alpha_hat: float = 0.0, covariance=None
+    ) -> np.ndarray:
+        cov = P0 if covariance is None else covariance
+        return np.r_[theta_hat, theta_dot_hat, alpha_hat, covariance_to_states(cov)]
+
+    sys.default_state = default_state
+    return sys

@@ -30,7 +30,7 @@ def test_block_signals():
 def test_actuator_is_a_first_order_lag_towards_the_command(params):
     a = wingctl.actuator(params)
     t = np.linspace(0, 5, 501)
-    r = wingctl.simulate(a, t, {"P_cmd": 40e3}, [0.0])
+    r = wingctl.simulate(a, t, {"P_cmd": 40e3}, [0.0], rtol=1e-10)
     np.testing.assert_allclose(
         r.outputs, 40e3 * (1 - np.exp(-t / params.tau_p)), rtol=1e-6, atol=1e-3
     )

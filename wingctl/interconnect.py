@@ -1,0 +1,199 @@
+"""``ct.interconnect`` with a direct evaluation of wingctl blocks.
+
+python-control evaluates an interconnected system by sweeping every block's
+output function until the internal signals stop changing.  For the paper's
+six-block loop that is four sweeps per right-hand-side call, each through
+python-control's generic per-block wrappers.  That costs about 280 us per call,
+ten times the arithmetic.
+
+:func:`interconnect` builds the system with ``ct.interconnect`` exactly as
+given, so the result keeps python-control's signals, subsystems and
+connection table and works with ``input_output_response``, ``linearize``,
+``find_operating_point`` and the rest.  It then reads python-control's own
+connection maps once and orders the blocks so that each is evaluated exactly
+once per call, calling the blocks' kernels (:mod:`wingctl.blocks._common`)
+directly.  If a block has no kernel, a connection sums several signals
+through non-unit gains, or the feedthrough graph has a cycle (an algebraic
+loop), the system falls back to python-control's sweep unchanged.
+"""
+
+from __future__ import annotations
+
+import control as ct
+import numpy as np
+
+from .blocks._common import reject_params
+
+__all__ = ["FlatInterconnect", "interconnect"]
+
+
+def _sources(row_out: np.ndarray, row_in: np.ndarray):
+    """Single source of one signal: ('y', index) | ('u', index) | ('0', 0); None if a sum."""
+    nz_out = np.flatnonzero(row_out)
+    nz_in = np.flatnonzero(row_in)
+    if len(nz_out) + len(nz_in) == 0:
+        return ("0", 0)
+    if len(nz_out) + len(nz_in) > 1:
+        return None
+    if len(nz_out) == 1:
+        return ("y", int(nz_out[0])) if row_out[nz_out[0]] == 1 else None
+    return ("u", int(nz_in[0])) if row_in[nz_in[0]] == 1 else None
+
+
+class FlatInterconnect(ct.InterconnectedSystem):
+    """An ``InterconnectedSystem`` whose blocks are evaluated once each, in order.
+
+    Created by :func:`interconnect`; ``flat`` is False when the system had to
+    fall back to python-control's generic evaluation (``flat_reason`` says
+    why).
+    """
+
+    flat = False
+    flat_reason = "not compiled"
+
+    # -- compilation -------------------------------------------------------------------
+    def _compile(self) -> None:
+        kernels = [getattr(s, "kernel", None) for s in self.syslist]
+        if any(k is None for k in kernels):
+            missing = [s.name for s, k in zip(self.syslist, kernels, strict=True) if k is None]
+            self.flat_reason = f"blocks without a kernel: {missing}"
+            return
+        n_out = self.connect_map.shape[1]
+        in_off, out_off, st_off = [], [], []
+        i = o = s = 0
+        for sub in self.syslist:
+            in_off.append(i)
+            out_off.append(o)
+            st_off.append(s)
+            i += sub.ninputs
+            o += sub.noutputs
+            s += sub.nstates
+        # where each block input comes from
+        feeds = []
+        for b, sub in enumerate(self.syslist):
+            src = []
+            for k in range(sub.ninputs):
+                r = in_off[b] + k
+                one = _sources(self.connect_map[r], self.input_map[r])
+                if one is None:
+                    self.flat_reason = f"input {k} of {sub.name!r} is a weighted sum"
+                    return
+                src.append(one)
+            feeds.append(src)
+        # where each system output comes from (outputs, then block inputs)
+        outs = []
+        for r in range(self.output_map.shape[0]):
+            row = self.output_map[r]
+            nz = np.flatnonzero(row)
+            if len(nz) != 1 or row[nz[0]] != 1:
+                self.flat_reason = f"system output {r} is a weighted sum"
+                return
+            outs.append(int(nz[0]))
+        # evaluation order: blocks whose outputs ignore their inputs first, then the
+        # feedthrough blocks in topological order of their output-to-input edges
+        owner = np.repeat(
+            np.arange(len(self.syslist)), [sub.noutputs for sub in self.syslist]
+        ).tolist()
+        direct = [b for b, k in enumerate(kernels) if not k.feedthrough]
+        pending = [b for b, k in enumerate(kernels) if k.feedthrough]
+        order = list(direct)
+        done = set(direct)
+        while pending:
+            ready = [
+                b
+                for b in pending
+                if all(kind != "y" or owner[idx] in done for kind, idx in feeds[b])
+            ]
+            if not ready:
+                self.flat_reason = "algebraic loop among feedthrough blocks " + str(
+                    [self.syslist[b].name for b in pending]
+                )
+                return
+            for b in ready:
+                order.append(b)
+                done.add(b)
+                pending.remove(b)
+        self._k = kernels
+        self._feeds = feeds
+        self._order = order
+        self._yslice = [
+            (out_off[b], out_off[b] + sub.noutputs) for b, sub in enumerate(self.syslist)
+        ]
+        self._xslice = [(st_off[b], st_off[b] + sub.nstates) for b, sub in enumerate(self.syslist)]
+        self._stateful = [b for b, sub in enumerate(self.syslist) if sub.nstates]
+        self._outs = outs
+        self._n_out = n_out
+        self._in_off = in_off
+        self.flat = True
+        self.flat_reason = ""
+
+    # -- evaluation ----------------------------------------------------------------------
+    def _signals(self, x: list[float], u: list[float]):
+        """All block outputs (flat list) and every block's input list."""
+        y = [0.0] * self._n_out
+        ub: list[list[float] | None] = [None] * len(self._k)
+        for b in self._order:
+            k = self._k[b]
+            if k.feedthrough:
+                ub[b] = [
+                    y[i] if kind == "y" else (u[i] if kind == "u" else 0.0)
+                    for kind, i in self._feeds[b]
+                ]
+            x0, x1 = self._xslice[b]
+            y0, y1 = self._yslice[b]
+            y[y0:y1] = k.g(x[x0:x1], ub[b])
+        for b in range(len(self._k)):
+            if ub[b] is None:
+                ub[b] = [
+                    y[i] if kind == "y" else (u[i] if kind == "u" else 0.0)
+                    for kind, i in self._feeds[b]
+                ]
+        return y, ub
+
+    def _rhs(self, t, x, u):
+        if not self.flat:
+            return super()._rhs(t, x, u)
+        xl = np.asarray(x, dtype=float).tolist()
+        _y, ub = self._signals(xl, np.asarray(u, dtype=float).ravel().tolist())
+        dx: list[float] = []
+        for b in self._stateful:
+            x0, x1 = self._xslice[b]
+            dx += self._k[b].f(xl[x0:x1], ub[b])
+        return np.array(dx)
+
+    def _out(self, t, x, u):
+        if not self.flat:
+            return super()._out(t, x, u)
+        y, ub = self._signals(
+            np.asarray(x, dtype=float).tolist(), np.asarray(u, dtype=float).ravel().tolist()
+        )
+        n = self._n_out
+        flat_u = [v for b in range(len(ub)) for v in ub[b]]
+        return np.array([y[i] if i < n else flat_u[i - n] for i in self._outs])
+
+    def _update_params(self, params):
+        reject_params(self.name, params)
+        super()._update_params(params)
+
+
+def interconnect(syslist, **kwargs) -> FlatInterconnect:
+    """``ct.interconnect(syslist, **kwargs)``, evaluated block by block in signal order.
+
+    Parameters
+    ----------
+    syslist : list of control.NonlinearIOSystem
+        The blocks.
+    **kwargs
+        Passed to :func:`control.interconnect` (``inputs``, ``outputs``,
+        ``connections``, ``name``, ...).
+
+    Returns
+    -------
+    FlatInterconnect
+        A ``ct.InterconnectedSystem`` (same subsystems, signals and connection
+        table).  ``.flat`` tells whether the direct evaluation is in use.
+    """
+    sys = ct.interconnect(syslist, **kwargs)
+    sys.__class__ = FlatInterconnect
+    sys._compile()
+    return sys

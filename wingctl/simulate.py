@@ -117,9 +117,13 @@ def _input_array(system: ct.InputOutputSystem, t: np.ndarray, inputs: Any) -> np
             (len(labels), t.size),
         ).copy()
     for i, k in enumerate(labels):
-        bad = np.flatnonzero(~np.isfinite(U[i]))
-        if bad.size and not k.startswith("theta_meas"):
-            raise ValueError(f"input {k!r} is not finite at t = {t[bad[0]]:g} s")
+        # NaN in a noise input is a sensor dropout (documented); anything else is an error
+        allowed = np.isnan(U[i]) if k.endswith("_noise") else np.zeros(t.size, bool)
+        bad = np.flatnonzero(~np.isfinite(U[i]) & ~allowed)
+        if bad.size:
+            raise ValueError(
+                f"input {k!r} = {U[i, bad[0]]!r} is not finite at t = {t[bad[0]]:g} s"
+            )
     return U
 
 
@@ -139,7 +143,8 @@ def _initial_state(
         return np.asarray(trim_fn(u0), dtype=float)
     if isinstance(x0, Mapping):
         labels = list(system.state_labels)
-        out = np.zeros(len(labels))
+        default = getattr(system, "default_state", None)
+        out = np.array(default(), dtype=float) if default else np.zeros(len(labels))
         for k, v in x0.items():
             if k not in labels:
                 raise ValueError(f"unknown state {k!r} of {system.name!r}; states: {labels}")
@@ -163,7 +168,7 @@ def simulate(
     initial_state: Any = 0.0,
     *,
     method: str = "LSODA",
-    rtol: float = 1e-8,
+    rtol: float = 1e-6,
     atol: float | np.ndarray | None = None,
     max_step: float | None = None,
     t_eval=None,
@@ -184,13 +189,17 @@ def simulate(
         given, except ``*_noise`` inputs which default to zero), or an array
         of shape (ninputs, len(t)) / (ninputs,) as python-control takes.
     initial_state : array_like, mapping or "trim"
-        Initial state vector, ``{state label: value}`` (others zero), or
+        Initial state vector; ``{state label: value}`` (the others from the
+        system's ``default_state()``: zero, the observer's covariance at P0); or
         ``"trim"``: the steady state for the first input sample (systems built
         by :mod:`wingctl.loops`).
     method : str
         ``scipy.integrate.solve_ivp`` method; LSODA by default.
     rtol : float
-        Relative tolerance.
+        Relative tolerance (default 1e-6: the lift is then accurate to about
+        2e-6 N.  Linear interpolation of a smooth input sampled at 0.01 s
+        already errs by ~1e-5 of its amplitude; tighter tolerances only make
+        LSODA resolve every interpolation kink, 10-30 times slower).
     atol : float or array, optional
         Absolute tolerance; default ``rtol`` times each state's typical size
         (:func:`state_scales`).

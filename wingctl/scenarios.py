@@ -1,0 +1,358 @@
+"""The paper's studies (Sec. III) as functions returning runs and metrics.
+
+- :func:`observer_test`: the EKF test (Fig. 7);
+- :func:`steps`: +-5 deg steps, controlled vs constant pressure (Fig. 8);
+- :func:`steady_state_sweep`: steady lift-coefficient error over alpha (Fig. 9);
+- :func:`gust_study`: 1-cosine gusts and the two lift RMSEs (Fig. 10);
+- :func:`gust_sensitivity`: how both RMSEs depend on gust amplitude and duration.
+
+Every function takes the wing as ``params`` (default: the paper's) and
+returns a :class:`Run` (or a dict of arrays), so the same study can be
+repeated for another wing.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from .blocks.observer import covariance_from_states
+from .gusts import PAPER_GUSTS, GustFamily, schedule
+from .loops import closed_loop, constant_pressure_loop, observer_test_loop
+from .metrics import lift_coefficient, rmse, settling_time, window_mean
+from .params import OBSERVER_TEST, STEP_TEST, ObserverTestSpec, StepSpec, WingParams
+from .physics.lift import lift_force, lift_inverse
+from .physics.statics import (
+    UnreachableLiftError,
+    equilibrium_theta,
+    full_rejection_range,
+    trim,
+)
+from .simulate import simulate
+
+__all__ = [
+    "Run",
+    "gust_sensitivity",
+    "gust_study",
+    "observer_test",
+    "signals",
+    "steady_state_sweep",
+    "steps",
+]
+
+
+def signals(resp) -> dict[str, np.ndarray]:
+    """Every input, output and state of a response by name (``t`` for time).
+
+    Block states keep their interconnect labels (``observer_alpha_hat``, ...).
+    """
+    out = {"t": np.asarray(resp.time)}
+    out.update(zip(resp.input_labels, np.atleast_2d(resp.inputs), strict=True))
+    out.update(zip(resp.output_labels, np.atleast_2d(resp.outputs), strict=True))
+    if resp.states is not None and len(resp.state_labels):
+        out.update(zip(resp.state_labels, np.atleast_2d(resp.states), strict=True))
+    return out
+
+
+@dataclass
+class Run:
+    """Result of a study: named signals per case and scalar metrics.
+
+    Attributes
+    ----------
+    name : str
+        The study.
+    cases : dict of str to dict of ndarray
+        ``{case: signals}``, e.g. ``cases["controlled"]["F_l"]``.
+    metrics : dict of str to float
+        Scalar results (units in the key's documentation of each study).
+    info : dict
+        Settings of the run (gust family, times, ...).
+    """
+
+    name: str
+    cases: dict[str, dict[str, np.ndarray]]
+    metrics: dict[str, float] = field(default_factory=dict)
+    info: dict[str, Any] = field(default_factory=dict)
+
+
+def _grid(duration: float, dt: float) -> np.ndarray:
+    if not (dt > 0 and duration > dt):
+        raise ValueError(f"need 0 < dt < duration, got dt = {dt} s, duration = {duration} s")
+    n = round(duration / dt)
+    return np.linspace(0.0, n * dt, n + 1)
+
+
+# -- observer test ------------------------------------------------------------------------
+def observer_test(
+    params: WingParams | None = None,
+    spec: ObserverTestSpec = OBSERVER_TEST,
+    dt: float = 0.01,
+    **observer_kw,
+) -> Run:
+    """The paper's EKF test: pressure and alpha steps, wrong initial estimate.
+
+    Parameters
+    ----------
+    params : WingParams, optional
+        The wing; default the paper's.
+    spec : ObserverTestSpec
+        Schedules and initial conditions (default the paper's, with wingctl's
+        timing).
+    dt : float
+        Sample time of inputs and outputs, s.
+    **observer_kw
+        ``Q``, ``R``, ``P0`` for :func:`wingctl.observer`.
+
+    Returns
+    -------
+    Run
+        Case ``"observer"``.  Metrics: ``convergence_time_<k>`` (s, until
+        |alpha_hat - alpha| < 1e-3 rad for good, from the start and after each
+        alpha step), ``alpha_hat_end_<k>`` (rad, at the end of each alpha
+        plateau), ``max_alpha_shift_pressure_steps`` (rad, largest change of
+        alpha_hat within 5 s of a pressure step), ``min_covariance_eigenvalue``,
+        ``max_covariance_asymmetry``, ``alpha_gain_end`` and
+        ``alpha_gain_theory`` (sqrt(Q_22 / R), 1/s).
+    """
+    p = WingParams() if params is None else params
+    loop = observer_test_loop(p, **observer_kw)
+    t = _grid(spec.duration, dt)
+    P_cmd = schedule(t, spec.P_cmd_schedule)
+    alpha = schedule(t, spec.alpha_schedule)
+    x0 = {
+        "actuator_P": spec.P0,
+        "wing_theta": spec.theta0,
+        "observer_theta_hat": spec.theta_hat0,
+        "observer_alpha_hat": spec.alpha_hat0,
+    }
+    sig = signals(simulate(loop, t, {"P_cmd": P_cmd, "alpha": alpha}, x0))
+    m: dict[str, float] = {}
+    a_times = [s[0] for s in spec.alpha_schedule]
+    ends = [*a_times[1:], spec.duration]
+    for k, (t0, t1) in enumerate(zip(a_times, ends, strict=True)):
+        # the plateau up to (not including) the next switch; the last plateau to the end
+        w = (t < t1) if t1 < spec.duration else np.ones(t.size, bool)
+        m[f"convergence_time_{k}"] = settling_time(
+            t[w], (sig["alpha_hat"] - alpha)[w], 0.0, 1e-3, t0
+        )
+        m[f"alpha_hat_end_{k}"] = float(sig["alpha_hat"][w][-1])
+    shifts = []
+    for tp, _ in spec.P_cmd_schedule[1:]:
+        w = (t >= tp - dt) & (t <= tp + 5.0)
+        shifts.append(np.ptp(sig["alpha_hat"][w]))
+    m["max_alpha_shift_pressure_steps"] = float(max(shifts))
+    names = [f"observer_Sigma_{ij}" for ij in ("00", "01", "02", "11", "12", "22")]
+    S = covariance_from_states(np.stack([sig[n] for n in names], axis=-1))
+    m["min_covariance_eigenvalue"] = float(np.linalg.eigvalsh(S).min())
+    m["max_covariance_asymmetry"] = float(np.abs(S - np.swapaxes(S, -1, -2)).max())
+    obs = next(s for s in loop.syslist if s.name == "observer")
+    m["alpha_gain_end"] = float(sig["observer_Sigma_02"][-1] / obs.kernel.R)
+    m["alpha_gain_theory"] = float(np.sqrt(obs.kernel.Q[2, 2] / obs.kernel.R))
+    return Run("observer_test", {"observer": sig}, m, {"spec": spec, "dt": dt})
+
+
+# -- steps -------------------------------------------------------------------------------
+def steps(
+    params: WingParams | None = None,
+    spec: StepSpec = STEP_TEST,
+    dt: float = 0.01,
+    F_ref: float | None = None,
+) -> Run:
+    """The paper's +-5 deg alpha steps at F_ref, controlled and at constant pressure.
+
+    Returns
+    -------
+    Run
+        Cases ``"controlled"`` and ``"constant_pressure"``.  For each plateau
+        k (in the order of ``spec.alpha_schedule``), metrics
+        ``controlled_error_<k>`` and ``uncontrolled_error_<k>`` (N, lift minus
+        F_ref, mean of the last second of the plateau) and
+        ``uncontrolled_static_error_<k>`` (N, from the static model).
+    """
+    p = WingParams() if params is None else params
+    F_ref = p.F_ref if F_ref is None else F_ref
+    t = _grid(spec.duration, dt)
+    alpha = schedule(t, spec.alpha_schedule)
+    ctrl = signals(simulate(closed_loop(p), t, {"F_ref": F_ref, "alpha": alpha}, "trim"))
+    cp_loop = constant_pressure_loop(p)
+    unc = signals(simulate(cp_loop, t, {"alpha": alpha}, "trim"))
+    m: dict[str, float] = {}
+    times = [s[0] for s in spec.alpha_schedule]
+    ends = [*times[1:], spec.duration]
+    for k, ((_t0, a), t1) in enumerate(zip(spec.alpha_schedule, ends, strict=True)):
+        m[f"alpha_{k}"] = a
+        m[f"controlled_error_{k}"] = window_mean(t, ctrl["F_l"] - F_ref, t1 - 1.0, t1 - dt)
+        m[f"uncontrolled_error_{k}"] = window_mean(t, unc["F_l"] - F_ref, t1 - 1.0, t1 - dt)
+        th = equilibrium_theta(cp_loop.held_pressure, a, p)
+        m[f"uncontrolled_static_error_{k}"] = float(lift_force(th, a, p) - F_ref)
+    return Run(
+        "steps",
+        {"controlled": ctrl, "constant_pressure": unc},
+        m,
+        {"spec": spec, "dt": dt, "F_ref": F_ref},
+    )
+
+
+# -- steady-state sweep --------------------------------------------------------------------
+def steady_state_sweep(
+    params: WingParams | None = None,
+    alphas=None,
+    F_ref: float | None = None,
+    P_hold: float | None = None,
+) -> dict[str, np.ndarray]:
+    """Steady lift error over alpha with and without control (Fig. 9).
+
+    The closed loop's steady state is exact in closed form: the observer is
+    exact at rest, so alpha_hat = alpha and the controller reaches the trim
+    when it exists; otherwise the pressure sits at the limit on the
+    reference's side (back-calculation keeps the integrator there).
+    :func:`wingctl.simulate` of :func:`wingctl.closed_loop` reproduces it
+    (tested).
+
+    Parameters
+    ----------
+    params : WingParams, optional
+    alphas : array_like, optional
+        Angles of attack, rad; default -15 to 15 deg in 1 deg steps.
+    F_ref : float, optional
+        Lift reference, N; default ``params.F_ref``.
+    P_hold : float, optional
+        Pressure of the uncontrolled wing, Pa; default ``params.P_hold``.
+
+    Returns
+    -------
+    dict of ndarray
+        ``alpha`` (rad), ``F_controlled``, ``F_uncontrolled`` (N),
+        ``error_controlled``, ``error_uncontrolled`` (N), ``CL_error_controlled``,
+        ``CL_error_uncontrolled`` (lift-coefficient errors, see
+        :func:`wingctl.metrics.lift_coefficient`), ``P_controlled`` (Pa),
+        ``saturated`` (bool), and ``rejection_range`` (rad, 2 values).
+    """
+    p = WingParams() if params is None else params
+    F_ref = p.F_ref if F_ref is None else F_ref
+    P_hold = p.P_hold if P_hold is None else P_hold
+    alphas = np.radians(np.arange(-15, 16)) if alphas is None else np.asarray(alphas, float)
+    Fc, Pc, sat = [], [], []
+    for a in alphas:
+        try:
+            tp = trim(F_ref, a, p)
+            Fc.append(tp.F_l)
+            Pc.append(tp.P)
+            sat.append(False)
+        except UnreachableLiftError:
+            hi = lift_inverse(F_ref, a, p) > equilibrium_theta(p.P_max, a, p)
+            P = p.P_max if hi else p.P_min
+            Fc.append(float(lift_force(equilibrium_theta(P, a, p), a, p)))
+            Pc.append(P)
+            sat.append(True)
+    Fc = np.array(Fc)
+    Fu = lift_force(equilibrium_theta(P_hold, alphas, p), alphas, p)
+    return {
+        "alpha": alphas,
+        "F_controlled": Fc,
+        "F_uncontrolled": Fu,
+        "error_controlled": Fc - F_ref,
+        "error_uncontrolled": Fu - F_ref,
+        "CL_error_controlled": lift_coefficient(Fc - F_ref, p),
+        "CL_error_uncontrolled": lift_coefficient(Fu - F_ref, p),
+        "P_controlled": np.array(Pc),
+        "saturated": np.array(sat),
+        "rejection_range": np.array(full_rejection_range(F_ref, p)),
+    }
+
+
+# -- gusts -------------------------------------------------------------------------------
+def gust_study(
+    params: WingParams | None = None,
+    family: GustFamily = PAPER_GUSTS,
+    dt: float = 0.01,
+    F_ref: float | None = None,
+) -> Run:
+    """Lift through a train of 1-cosine gusts, controlled and at constant pressure.
+
+    Returns
+    -------
+    Run
+        Cases ``"controlled"`` and ``"constant_pressure"``.  Metrics
+        ``rmse_controlled`` and ``rmse_uncontrolled`` (N, lift minus F_ref
+        over the whole run), their ``ratio``, ``peak_error_controlled``,
+        ``peak_error_uncontrolled`` (N) and ``saturation_time`` (s with the
+        pressure command at a limit).
+    """
+    p = WingParams() if params is None else params
+    F_ref = p.F_ref if F_ref is None else F_ref
+    t = family.time(dt)
+    alpha = family.alpha(t)
+    ctrl = signals(simulate(closed_loop(p), t, {"F_ref": F_ref, "alpha": alpha}, "trim"))
+    unc = signals(simulate(constant_pressure_loop(p), t, {"alpha": alpha}, "trim"))
+    rc, ru = rmse(ctrl["F_l"], F_ref), rmse(unc["F_l"], F_ref)
+    at_limit = (ctrl["P_cmd"] <= p.P_min) | (ctrl["P_cmd"] >= p.P_max)
+    m = {
+        "rmse_controlled": rc,
+        "rmse_uncontrolled": ru,
+        "ratio": rc / ru,
+        "peak_error_controlled": float(np.max(np.abs(ctrl["F_l"] - F_ref))),
+        "peak_error_uncontrolled": float(np.max(np.abs(unc["F_l"] - F_ref))),
+        "saturation_time": float(np.sum(at_limit) * dt),
+    }
+    return Run(
+        "gusts",
+        {"controlled": ctrl, "constant_pressure": unc},
+        m,
+        {"family": family, "dt": dt, "F_ref": F_ref},
+    )
+
+
+def gust_sensitivity(
+    params: WingParams | None = None,
+    amplitudes=None,
+    durations=None,
+    family: GustFamily = PAPER_GUSTS,
+    dt: float = 0.02,
+    F_ref: float | None = None,
+) -> dict[str, np.ndarray]:
+    """Both lift RMSEs and their ratio over gust amplitude and duration.
+
+    Parameters
+    ----------
+    amplitudes : array_like, optional
+        Gust amplitudes, rad; default 5 to 15 deg.
+    durations : array_like, optional
+        Gust durations, s; default 1 to 8 s.
+    family : GustFamily
+        Shape (count, signs, gap, lead) kept from this family.
+
+    Returns
+    -------
+    dict of ndarray
+        ``amplitude`` (n_a,), ``duration`` (n_d,), ``rmse_controlled``,
+        ``rmse_uncontrolled`` and ``ratio`` of shape (n_a, n_d).
+    """
+    p = WingParams() if params is None else params
+    amplitudes = (
+        np.radians([5.0, 7.5, 10.0, 12.5, 15.0])
+        if amplitudes is None
+        else (np.asarray(amplitudes, float))
+    )
+    durations = (
+        np.array([1.0, 2.0, 3.5, 5.0, 8.0])
+        if durations is None
+        else (np.asarray(durations, float))
+    )
+    rc = np.empty((amplitudes.size, durations.size))
+    ru = np.empty_like(rc)
+    for i, a in enumerate(amplitudes):
+        for j, d in enumerate(durations):
+            run = gust_study(p, family.replace(amplitude=float(a), duration=float(d)), dt, F_ref)
+            rc[i, j] = run.metrics["rmse_controlled"]
+            ru[i, j] = run.metrics["rmse_uncontrolled"]
+    return {
+        "amplitude": amplitudes,
+        "duration": durations,
+        "rmse_controlled": rc,
+        "rmse_uncontrolled": ru,
+        "ratio": rc / ru,
+    }

@@ -1,0 +1,24 @@
+"""Figures of wingctl: every function returns a :class:`matplotlib.figure.Figure`.
+
+No pyplot state is used, so the figures work headless, in notebooks
+(they display themselves) and in the report builder (``fig.savefig``).
+Angles are shown in degrees; everything is computed in radians.
+"""
+
+from .model import plot_table_i
+from .scenarios import (
+    plot_gust_sensitivity,
+    plot_gusts,
+    plot_observer_test,
+    plot_steady_errors,
+    plot_steps,
+)
+
+__all__ = [
+    "plot_gust_sensitivity",
+    "plot_gusts",
+    "plot_observer_test",
+    "plot_steady_errors",
+    "plot_steps",
+    "plot_table_i",
+]

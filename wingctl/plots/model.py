@@ -1,0 +1,44 @@
+"""Figures of the wing model."""
+
+from __future__ import annotations
+
+import numpy as np
+from matplotlib.figure import Figure
+
+from ..params import WingParams
+from ..physics.fits import load_table_i
+from ..physics.statics import equilibrium_theta
+from ._style import CONTROLLED, TRUE, figure
+
+
+def plot_table_i(params: WingParams | None = None) -> Figure:
+    """Model equilibrium curvature against Table I, over pressure, per alpha.
+
+    Parameters
+    ----------
+    params : WingParams, optional
+        The wing (default the paper's).
+    """
+    p = WingParams() if params is None else params
+    table = load_table_i()
+    fig, (ax,) = figure(height=3.2, sharex=False)
+    P = np.linspace(p.P_min, p.P_max, 200)
+    for a in np.unique(table["alpha"]):
+        (line,) = ax.plot(
+            P / 1e3,
+            np.degrees(equilibrium_theta(P, a, p)),
+            label=f"model, alpha = {np.degrees(a):.1f} deg",
+        )
+        sel = np.isclose(table["alpha"], a, atol=2e-3)
+        ax.plot(
+            table["P"][sel] / 1e3,
+            np.degrees(table["theta"][sel]),
+            "o",
+            color=line.get_color(),
+            mec=TRUE,
+        )
+    ax.plot([], [], "o", color=CONTROLLED, mec=TRUE, label="Table I")
+    ax.set_xlabel("pressure P (kPa)")
+    ax.set_ylabel("equilibrium theta (deg)")
+    ax.legend(fontsize="small")
+    return fig

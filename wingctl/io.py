@@ -116,8 +116,8 @@ def read_time_series(path: str | Path, value: str, min_rows: int = 2) -> dict[st
     if bad.size:
         i = int(bad[0]) + 1
         raise CSVFormatError(
-            f"{path}, line {i + 2}: t = {t[i]!r} s does not increase "
-            f"(previous t = {t[i - 1]!r} s); time must be strictly increasing"
+            f"{path}, line {i + 2}: t = {float(t[i])!r} s does not increase "
+            f"(previous t = {float(t[i - 1])!r} s); time must be strictly increasing"
         )
     return cols
 

@@ -1,0 +1,27 @@
+"""``wingctl reproduce``: every number the paper states beside wingctl's value."""
+
+from __future__ import annotations
+
+import json
+
+from ._main import load_params
+
+
+def register(sub) -> None:
+    p = sub.add_parser("reproduce", help="the paper's numbers beside wingctl's")
+    p.add_argument("--config", metavar="FILE", help="wing configuration (TOML)")
+    p.add_argument(
+        "--json", action="store_true", help="print a JSON list of {name, paper, wingctl, unit}"
+    )
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    from ..reproduce import format_table, paper_comparison
+
+    rows = paper_comparison(load_params(args.config))
+    if args.json:
+        print(json.dumps([r.as_json() for r in rows], indent=1))
+    else:
+        print(format_table(rows))
+    return 0

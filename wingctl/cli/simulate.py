@@ -1,0 +1,77 @@
+"""``wingctl simulate``: run the wing on a measured or designed alpha(t) from a CSV file."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ._main import finite, load_params
+
+COLUMNS = ("t", "alpha", "alpha_hat", "theta", "theta_ref", "P", "P_cmd", "F_l")
+
+
+def register(sub) -> None:
+    p = sub.add_parser("simulate", help="simulate the wing on an alpha(t) CSV file")
+    p.add_argument(
+        "--alpha",
+        required=True,
+        metavar="FILE.csv",
+        help="CSV with header t,alpha (s, rad), linearly interpolated",
+    )
+    p.add_argument(
+        "--lift-ref",
+        type=finite("--lift-ref"),
+        metavar="N",
+        help="lift reference, N (default the configuration's F_ref)",
+    )
+    p.add_argument("--mode", choices=("controlled", "constant-pressure"), default="controlled")
+    p.add_argument(
+        "--pressure",
+        type=finite("--pressure"),
+        metavar="PA",
+        help="held pressure for --mode constant-pressure, Pa (default P_hold)",
+    )
+    p.add_argument(
+        "--noise-std",
+        type=finite("--noise-std"),
+        default=0.0,
+        metavar="RAD",
+        help="e-skin noise standard deviation, rad (one sample per input row)",
+    )
+    p.add_argument("--seed", type=int, default=None, metavar="N", help="noise seed")
+    p.add_argument("--config", metavar="FILE", help="wing configuration (TOML)")
+    p.add_argument("-o", "--output", required=True, metavar="OUT.csv", help="output CSV")
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    from ..io import read_time_series, write_columns
+    from ..loops import closed_loop, constant_pressure_loop
+    from ..noise import eskin_noise
+    from ..physics.lift import lift_inverse
+    from ..simulate import simulate
+
+    p = load_params(args.config)
+    if args.noise_std < 0:
+        raise ValueError(f"--noise-std = {args.noise_std!r} rad must be >= 0")
+    if args.pressure is not None and args.mode != "constant-pressure":
+        raise ValueError("--pressure is only used with --mode constant-pressure")
+    data = read_time_series(args.alpha, "alpha")
+    t, alpha = data["t"], data["alpha"]
+    F_ref = p.F_ref if args.lift_ref is None else args.lift_ref
+    noise = eskin_noise(t, args.noise_std, seed=args.seed)
+    if args.mode == "controlled":
+        sys = closed_loop(p)
+        inputs = {"F_ref": F_ref, "alpha": alpha, "theta_noise": noise}
+    else:
+        sys = constant_pressure_loop(p, P=args.pressure)
+        inputs = {"alpha": alpha, "theta_noise": noise}
+    resp = simulate(sys, t, inputs, initial_state="trim")
+    y = dict(zip(resp.output_labels, resp.outputs, strict=True))
+    if "theta_ref" not in y:
+        # the uncontrolled wing has no controller: report the reference the lift
+        # inversion would ask for at the estimated alpha
+        y["theta_ref"] = lift_inverse(F_ref, y["alpha_hat"], p)
+    cols = {"t": t, "alpha": alpha}
+    cols.update({k: np.asarray(y[k]) for k in COLUMNS[2:]})
+    write_columns(args.output, cols)
+    return 0

@@ -1,0 +1,130 @@
+"""Every number the paper reports, beside wingctl's value."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from .params import PAPER_RESULTS, WingParams
+from .physics.fits import fit_lift_models, load_table_i
+from .physics.lift import lift_force
+from .physics.statics import equilibrium_theta
+from .physics.stiffness import tail_stiffness, tube_stiffness_poly
+
+__all__ = ["Comparison", "paper_comparison"]
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """One reported number: ``paper`` exactly as printed, ``wingctl`` (None if it cannot
+    be reproduced without the paper's experimental time series)."""
+
+    name: str
+    paper: float
+    printed: str
+    wingctl: float | None
+    unit: str
+    source: str
+
+    @property
+    def relative_difference(self) -> float | None:
+        if self.wingctl is None:
+            return None
+        if self.paper == 0:
+            return math.inf if self.wingctl != 0 else 0.0
+        return (self.wingctl - self.paper) / abs(self.paper)
+
+    def as_json(self) -> dict:
+        return {"name": self.name, "paper": self.paper, "wingctl": self.wingctl, "unit": self.unit}
+
+
+def _model_values(p: WingParams) -> dict[str, float]:
+    vals: dict[str, float] = {"k": tail_stiffness(p)}
+    ka = tube_stiffness_poly(p)
+    for name, c in zip(
+        ("P^3 coefficient", "P^2 coefficient", "P coefficient", "constant"), ka, strict=True
+    ):
+        vals[f"k_a {name}"] = float(c)
+    t = load_table_i()
+    for i, th in enumerate(equilibrium_theta(t["P"], t["alpha"], p)):
+        vals[f"Table I row {i + 1} theta"] = float(th)
+    fit = fit_lift_models(params=p)
+    vals.update(
+        {
+            "lift fit theta coefficient": fit.F_theta,
+            "lift fit alpha coefficient": fit.F_alpha,
+            "lift fit constant": fit.F_0,
+            "torque fit theta coefficient": fit.tau_theta,
+            "torque fit alpha coefficient": fit.tau_alpha,
+            "torque fit constant": fit.tau_0,
+            "actuator time to 99 % of command": p.tau_p * math.log(100.0),
+            "lift at 53582 Pa, alpha = 0": float(
+                lift_force(equilibrium_theta(53582.0, 0.0, p), 0.0, p)
+            ),
+        }
+    )
+    return vals
+
+
+def paper_comparison(
+    params: WingParams | None = None, *, runs: dict | None = None
+) -> list[Comparison]:
+    """Compare every number the paper reports with wingctl's reproduction.
+
+    Parameters
+    ----------
+    params : WingParams, optional
+        The wing (default the paper's; other wings give the same table with
+        their values).
+    runs : dict, optional
+        Already computed ``{"observer_test": Run, "steps": Run, "gusts": Run}``
+        (from :mod:`wingctl.scenarios`); missing studies are run here.
+
+    Returns
+    -------
+    list of Comparison
+        In the order of :data:`wingctl.params.PAPER_RESULTS`.
+    """
+    from . import scenarios
+
+    p = WingParams() if params is None else params
+    runs = dict(runs or {})
+    if "observer_test" not in runs:
+        runs["observer_test"] = scenarios.observer_test(p)
+    if "steps" not in runs:
+        runs["steps"] = scenarios.steps(p)
+    if "gusts" not in runs:
+        runs["gusts"] = scenarios.gust_study(p)
+    obs, st, gu = runs["observer_test"].metrics, runs["steps"].metrics, runs["gusts"].metrics
+    F_ref = runs["steps"].info["F_ref"]
+    vals = _model_values(p)
+    vals.update(
+        {
+            "observer: alpha_hat after step to 0.26 rad": obs["alpha_hat_end_1"],
+            "observer: alpha_hat after step to 0.13 rad": obs["alpha_hat_end_2"],
+            "steps: controlled lift at +5 deg": F_ref + st["controlled_error_1"],
+            "steps: controlled lift at -5 deg": F_ref + st["controlled_error_2"],
+            "gusts: controlled lift RMSE": gu["rmse_controlled"],
+            "gusts: uncontrolled lift RMSE": gu["rmse_uncontrolled"],
+        }
+    )
+    out = []
+    for r in PAPER_RESULTS:
+        v = vals.get(r.name)
+        out.append(
+            Comparison(
+                r.name, r.value, r.printed, None if v is None else float(v), r.unit, r.source
+            )
+        )
+    return out
+
+
+def format_table(rows: list[Comparison]) -> str:
+    """A plain-text table of a comparison."""
+    lines = [f"{'quantity':46s} {'paper':>11s} {'wingctl':>13s} {'rel. diff':>10s}  unit"]
+    for r in rows:
+        w = "n/a" if r.wingctl is None else f"{r.wingctl:.6g}"
+        d = r.relative_difference
+        ds = "(needs experimental data)" if d is None else f"{100 * d:+.2f} %"
+        lines.append(f"{r.name:46s} {r.printed:>11s} {w:>13s} {ds:>10s}  {r.unit}")
+    return "\n".join(lines)

@@ -27,7 +27,7 @@ test: lint
 	$(BIN)/python -m pytest
 
 report: $(STAMP)
-	$(BIN)/wingctl trim --lift-ref 0.2 --alpha 0.0
+	$(BIN)/wingctl reproduce
 
 clean:
 	rm -rf $(VENV) reports/out .pytest_cache .ruff_cache

@@ -4,16 +4,19 @@ The public API follows the paper's block diagram:
 
 - :class:`WingParams` - every constant of the paper, validated;
 - blocks (python-control ``NonlinearIOSystem`` factories): :func:`actuator`,
-  :func:`wing`;
-- loops (``ct.interconnect`` of blocks): :func:`open_loop`;
+  :func:`wing`, :func:`eskin`, :func:`observer`, :func:`lift_inversion`,
+  :func:`pi_controller`;
+- loops (``ct.interconnect`` of blocks): :func:`open_loop`,
+  :func:`closed_loop`, :func:`constant_pressure_loop`,
+  :func:`observer_test_loop`;
 - :func:`simulate` - stiff-aware simulation with named inputs;
 - statics: :func:`trim`, :func:`equilibrium_theta`, :func:`lift_range`,
   :func:`full_rejection_range`;
 - fits: :func:`fit_lift_models`, :func:`load_table_i`.
 """
 
-from .blocks import actuator, wing
-from .loops import open_loop
+from .blocks import actuator, eskin, lift_inversion, observer, pi_controller, wing
+from .loops import closed_loop, constant_pressure_loop, observer_test_loop, open_loop
 from .params import PAPER, ParameterError, WingParams
 from .physics.fits import LiftFit, fit_lift_models, load_table_i
 from .physics.statics import (
@@ -38,12 +41,19 @@ __all__ = [
     "WingParams",
     "__version__",
     "actuator",
+    "closed_loop",
+    "constant_pressure_loop",
     "equilibrium_theta",
+    "eskin",
     "fit_lift_models",
     "full_rejection_range",
+    "lift_inversion",
     "lift_range",
     "load_table_i",
+    "observer",
+    "observer_test_loop",
     "open_loop",
+    "pi_controller",
     "simulate",
     "trim",
     "wing",

@@ -16,6 +16,10 @@ The public API follows the paper's block diagram:
 """
 
 from .blocks import actuator, eskin, lift_inversion, observer, pi_controller, wing
+from .errors import (
+    OperatingPointError,
+    WingctlError,
+)
 from .loops import closed_loop, constant_pressure_loop, observer_test_loop, open_loop
 from .params import PAPER, ParameterError, WingParams
 from .physics.fits import LiftFit, fit_lift_models, load_table_i
@@ -34,11 +38,13 @@ __version__ = "0.1.0"
 __all__ = [
     "PAPER",
     "LiftFit",
+    "OperatingPointError",
     "ParameterError",
     "SimulationError",
     "TrimPoint",
     "UnreachableLiftError",
     "WingParams",
+    "WingctlError",
     "__version__",
     "actuator",
     "closed_loop",

@@ -14,11 +14,9 @@ from pathlib import Path
 
 import numpy as np
 
+from .errors import CSVFormatError
+
 __all__ = ["CSVFormatError", "read_columns", "read_time_series", "write_columns"]
-
-
-class CSVFormatError(ValueError):
-    """A CSV file with a missing column, a bad number or a bad time axis."""
 
 
 def read_columns(

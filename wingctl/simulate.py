@@ -16,17 +16,9 @@ from typing import Any
 import control as ct
 import numpy as np
 
+from .errors import SimulationError
+
 __all__ = ["SimulationError", "simulate", "state_scales"]
-
-
-class SimulationError(RuntimeError):
-    """The ODE solver failed; ``t_stop`` is where it stopped, ``message`` its reason."""
-
-    def __init__(self, message: str, t_stop: float, system: str) -> None:
-        super().__init__(f"simulation of {system!r} failed at t = {t_stop:.6g} s: {message}")
-        self.t_stop = t_stop
-        self.solver_message = message
-        self.system = system
 
 
 #: Typical magnitude of each kind of state (by the state's own name, after the

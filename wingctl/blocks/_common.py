@@ -14,11 +14,8 @@ from collections.abc import Sequence
 import control as ct
 import numpy as np
 
+from ..errors import BlockParamsError
 from ..params import WingParams
-
-
-class BlockParamsError(TypeError):
-    """python-control ``params`` passed to a wingctl block (they are bound at build time)."""
 
 
 def resolve(params: WingParams | None) -> WingParams:

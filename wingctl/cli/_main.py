@@ -8,8 +8,8 @@ import math
 import sys
 from collections.abc import Callable, Sequence
 
+from ..errors import WingctlError
 from ..params import WingParams
-from ..simulate import SimulationError
 
 __all__ = ["COMMANDS", "Parser", "finite", "load_params", "main"]
 
@@ -71,8 +71,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except UsageError as exc:
         print(str(exc), file=sys.stderr)
         return 2
-    except (ValueError, OSError, SimulationError) as exc:
-        # ParameterError, UnreachableLiftError, CSVFormatError, SimulationError ...
+    except (WingctlError, ValueError, OSError) as exc:
+        # every wingctl error (bad parameter, unreachable reference, malformed file,
+        # solver failure ...) and bad values reported by numpy/scipy-level checks
         msg = " ".join(str(exc).split())
         print(f"wingctl: error: {msg}", file=sys.stderr)
         return 2

@@ -8,13 +8,11 @@ import numbers
 from dataclasses import field
 from typing import Any
 
+from ..errors import ParameterError
+
 __all__ = ["ParameterError", "check_field", "param", "range_text"]
 
 _INF = math.inf
-
-
-class ParameterError(ValueError):
-    """A parameter outside its valid range, of the wrong type, or unknown."""
 
 
 def param(

@@ -14,6 +14,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 from scipy.optimize import brentq
 
+from ..errors import UnreachableLiftError
 from ..params import WingParams
 from .lift import lift_force, lift_inverse, lift_torque
 from .stiffness import tail_stiffness, tube_stiffness
@@ -27,10 +28,6 @@ __all__ = [
     "lift_range",
     "trim",
 ]
-
-
-class UnreachableLiftError(ValueError):
-    """A lift reference the wing cannot reach within its pressure limits."""
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,62 @@
+"""Every exception wingctl raises on purpose, under one base class.
+
+Catch :class:`WingctlError` to handle any of them; each also derives from the
+built-in exception a caller would expect (``ValueError`` for bad input,
+``RuntimeError`` for a failed computation), so generic handlers keep working.
+Messages name the quantity, the value and the valid range (or, for
+failures, what the solver said and where it stopped).
+"""
+
+from __future__ import annotations
+
+__all__ = [
+    "BlockParamsError",
+    "CSVFormatError",
+    "OperatingPointError",
+    "ParameterError",
+    "SimulationError",
+    "UnreachableLiftError",
+    "WingctlError",
+]
+
+
+class WingctlError(Exception):
+    """Base class of every exception wingctl raises on purpose.
+
+    ``except wingctl.WingctlError`` catches bad parameters, unreachable
+    references, malformed files and failed simulations or operating points.
+    """
+
+
+class ParameterError(WingctlError, ValueError):
+    """A parameter outside its valid range, of the wrong type, or unknown."""
+
+
+class UnreachableLiftError(WingctlError, ValueError):
+    """A lift reference the wing cannot reach within its pressure limits."""
+
+
+class CSVFormatError(WingctlError, ValueError):
+    """A CSV file with a missing column, a bad number or a bad time axis."""
+
+
+class BlockParamsError(WingctlError, TypeError):
+    """python-control ``params`` passed to a wingctl block (they are bound at build time)."""
+
+
+class SimulationError(WingctlError, RuntimeError):
+    """The ODE solver failed; ``t_stop`` is where it stopped, ``solver_message`` its reason."""
+
+    def __init__(self, message: str, t_stop: float, system: str) -> None:
+        super().__init__(f"simulation of {system!r} failed at t = {t_stop:.6g} s: {message}")
+        self.t_stop = t_stop
+        self.solver_message = message
+        self.system = system
+
+
+class OperatingPointError(WingctlError, RuntimeError):
+    """No operating point found; ``residual`` is the largest remaining derivative."""
+
+    def __init__(self, message: str, residual: float | None = None) -> None:
+        super().__init__(message)
+        self.residual = residual

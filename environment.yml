@@ -10,10 +10,15 @@ dependencies:
   - numpy>=1.26
   - scipy>=1.11
   - matplotlib>=3.8
+  - typst>=0.13           # the Python bindings (PyPI: typst)
   # dev
   - pytest>=8
   - ruff>=0.6
   - hypothesis>=6.100
+  - jupytext>=1.16
+  - nbmake>=1.5
+  - ipykernel>=6.29
+  - pypdf>=4
   - pip
   - pip:
       - -e .

@@ -1,0 +1,95 @@
+# ---
+# jupyter:
+#   jupytext:
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#   kernelspec:
+#     display_name: Python 3
+#     language: python
+#     name: python3
+# ---
+
+# %% [markdown]
+# # 02 · The disturbance observer
+#
+# The angle of attack α is not measured, but it bends the tail. An Extended Kalman
+# Filter (EKF) on the extended state [θ, θ̇, α] with α̇ = 0 reads α back from the
+# e-skin's curvature and the pressure sensor (Sec. III-A). This notebook designs the
+# observer, reproduces the paper's test and shows how the tuning Q and R sets its speed.
+
+# %%
+import control as ct
+import numpy as np
+from matplotlib.figure import Figure
+
+import wingctl
+from wingctl import plots, scenarios
+from wingctl.blocks.observer import steady_covariance
+
+p = wingctl.WingParams()
+obs = wingctl.observer(p)
+obs
+
+# %% [markdown]
+# ## Design at an operating point
+# At the 0.2 N trim the Jacobian A of the extended model and the steady Riccati solution
+# give the steady Kalman gain. The α gain is √(Q₃₃/R) for any wing (paper-notes N12).
+# `ct.lqe` on the same linearisation agrees.
+
+# %%
+tp = wingctl.trim(p.F_ref, 0.0, p)
+A = obs.kernel.system_matrix(tp.theta, 0.0, tp.P, 0.0)
+S = steady_covariance(p, tp.theta, tp.P, 0.0)
+K = S[:, 0] / p.R
+L, _, E = ct.lqe(A, np.eye(3), [[1.0, 0.0, 0.0]], p.Q, p.R)
+print("A =\n", np.round(A, 3))
+print("steady gain K =", np.round(K, 3), " ct.lqe:", np.round(L.ravel(), 3))
+print("observer error poles (A - K C):", np.round(np.sort(E.real), 2), "rad/s")
+
+# %% [markdown]
+# ## The paper's observer test
+# The plant starts at θ = 0.279 rad and P = 0; the observer starts wrong (θ̂ = 0.3 rad,
+# α̂ = 0.1 rad). The pressure command steps 0 → 80 → 20 → 60 kPa and α steps
+# 0 → 0.26 → 0.13 rad (the timing is wingctl's; paper-notes N13).
+
+# %%
+run = scenarios.observer_test(p)
+print({k: round(v, 4) for k, v in run.metrics.items() if k.startswith("convergence")})
+plots.plot_observer_test(run)
+
+# %% [markdown]
+# ## Tuning Q and R
+# Q₃₃ says how fast α may change and R how noisy the e-skin is. Their ratio sets the α
+# gain, and with it the speed of the slowest error pole. A faster observer follows gusts
+# more closely but passes more sensor noise (see the noise section below).
+
+# %%
+rows = []
+for q33 in (0.1, 1.0, 10.0):
+    for R in (1e-7, 1e-6, 1e-5):
+        Q = np.diag([1e-2, 1e-2, q33])
+        A = obs.kernel.system_matrix(tp.theta, 0.0, tp.P, 0.0)
+        _, _, E = ct.lqe(A, np.eye(3), [[1.0, 0, 0]], Q, R)
+        rows.append((q33, R, np.sqrt(q33 / R), -np.max(E.real)))
+for q33, R, gain, slow in rows:
+    print(
+        f"Q33 = {q33:5g}  R = {R:7.0e}:  alpha gain {gain:8.1f} 1/s,  slowest pole "
+        f"-{slow:7.2f} rad/s"
+    )
+
+fig = Figure(figsize=(7, 3), layout="constrained")
+ax = fig.subplots()
+for q33 in (0.1, 1.0, 10.0):
+    r = scenarios.observer_test(p, Q=np.diag([1e-2, 1e-2, q33]), dt=0.02)
+    s = r.cases["observer"]
+    ax.plot(s["t"], np.degrees(s["alpha_hat"] - s["alpha"]), label=f"Q33 = {q33:g}")
+ax.set(
+    xlim=(18, 26),
+    ylim=(-16, 2),
+    xlabel="time (s)",
+    ylabel="alpha_hat - alpha (deg)",
+    title="estimate error after the step to 0.26 rad",
+)
+ax.legend()
+fig

@@ -6,7 +6,7 @@ VENV   ?= .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: test report lint format install clean
+.PHONY: test report readme-images lint format install clean
 
 $(STAMP): pyproject.toml
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -27,7 +27,12 @@ test: lint
 	$(BIN)/python -m pytest
 
 report: $(STAMP)
-	$(BIN)/wingctl reproduce
+	$(BIN)/wingctl report -o reports/out/wingctl-report.pdf
+
+# the README's pictures (the report's first page and the gust figure)
+readme-images: $(STAMP)
+	$(BIN)/wingctl report -o reports/out/wingctl-report.pdf --png docs/img/report-page1.png
+	$(BIN)/python -c "from wingctl import plots, scenarios; f = plots.plot_gusts(scenarios.gust_study()); f.set_size_inches(6.4, 3.6); f.savefig('docs/img/gusts.png', dpi=90)"
 
 clean:
 	rm -rf $(VENV) reports/out .pytest_cache .ruff_cache

@@ -65,3 +65,15 @@ def test_full_rejection_range_is_where_trim_exists(params):
 def test_lift_inverse_is_exact(params):
     al = np.linspace(-0.2, 0.2, 7)
     np.testing.assert_allclose(lift_force(lift_inverse(0.2, al, params), al, params), 0.2)
+
+
+def test_controlled_steady_state_saturates_on_the_references_side(params):
+    from wingctl.physics.statics import controlled_steady_state
+
+    lo, hi = full_rejection_range(0.2, params)
+    inside = controlled_steady_state(0.2, 0.0, params)
+    assert not inside.saturated and inside.F_l == 0.2
+    high = controlled_steady_state(0.2, hi + 0.05, params)   # needs less camber than P_min
+    low = controlled_steady_state(0.2, lo - 0.05, params)    # needs more than P_max gives
+    assert high.saturated and high.P == params.P_min and high.F_l > 0.2
+    assert low.saturated and low.P == params.P_max and low.F_l < 0.2

@@ -33,7 +33,7 @@ from .blocks.observer import covariance_to_states, steady_covariance
 from .interconnect import interconnect
 from .params import WingParams
 from .physics.lift import lift_inverse
-from .physics.statics import UnreachableLiftError, equilibrium_theta, trim
+from .physics.statics import controlled_steady_state, equilibrium_theta
 
 __all__ = [
     "closed_loop",
@@ -56,9 +56,19 @@ def _assemble(sys: ct.InterconnectedSystem, parts: dict[str, np.ndarray]) -> np.
     return np.concatenate(out)
 
 
-def _observer_at_truth(obs, p: WingParams, theta: float, P: float, alpha: float) -> np.ndarray:
+def _plant_and_observer(obs, p: WingParams, P: float, alpha: float) -> dict[str, list]:
+    """Actuator, wing and observer at rest at pressure P and angle of attack alpha.
+
+    The wing sits at its equilibrium curvature, the observer at the true state with
+    its steady-state (Riccati) covariance.
+    """
+    theta = float(equilibrium_theta(P, alpha, p))
     S = steady_covariance(p, theta, P, alpha, obs.kernel.Q, obs.kernel.R)
-    return np.r_[theta, 0.0, alpha, covariance_to_states(S)]
+    return {
+        "actuator": [P],
+        "wing": [theta, 0.0],
+        "observer": list(np.r_[theta, 0.0, alpha, covariance_to_states(S)]),
+    }
 
 
 def _default_state(sys: ct.InterconnectedSystem) -> np.ndarray:
@@ -171,16 +181,7 @@ def observer_test_loop(
     )
 
     def trim_state(u0: dict[str, float]) -> np.ndarray:
-        P, al = u0["P_cmd"], u0["alpha"]
-        th = float(equilibrium_theta(P, al, p))
-        return _assemble(
-            sys,
-            {
-                "actuator": [P],
-                "wing": [th, 0.0],
-                "observer": _observer_at_truth(obs, p, th, P, al),
-            },
-        )
+        return _assemble(sys, _plant_and_observer(obs, p, u0["P_cmd"], u0["alpha"]))
 
     return _finish(sys, p, trim_state)
 
@@ -238,16 +239,7 @@ def constant_pressure_loop(
     )
 
     def trim_state(u0: dict[str, float]) -> np.ndarray:
-        al = u0["alpha"]
-        th = float(equilibrium_theta(P_held, al, p))
-        return _assemble(
-            sys,
-            {
-                "actuator": [P_held],
-                "wing": [th, 0.0],
-                "observer": _observer_at_truth(obs, p, th, P_held, al),
-            },
-        )
+        return _assemble(sys, _plant_and_observer(obs, p, P_held, u0["alpha"]))
 
     sys.held_pressure = P_held
     return _finish(sys, p, trim_state)
@@ -330,23 +322,10 @@ def closed_loop(
 
     def trim_state(u0: dict[str, float]) -> np.ndarray:
         F_ref, al = u0["F_ref"], u0["alpha"]
+        ss = controlled_steady_state(F_ref, al, p)
         theta_ref = float(lift_inverse(F_ref, al, p))
-        try:
-            tp = trim(F_ref, al, p)
-            th, P = tp.theta, tp.P
-        except UnreachableLiftError:
-            # saturated steady state: pressure at the limit on the reference's side
-            hi = theta_ref > float(equilibrium_theta(p.P_max, al, p))
-            P = p.P_max if hi else p.P_min
-            th = float(equilibrium_theta(P, al, p))
-        return _assemble(
-            sys,
-            {
-                "actuator": [P],
-                "wing": [th, 0.0],
-                "observer": _observer_at_truth(obs, p, th, P, al),
-                "controller": [ctrl.kernel.steady_integral(P, theta_ref, th)],
-            },
-        )
+        parts = _plant_and_observer(obs, p, ss.P, al)
+        parts["controller"] = [ctrl.kernel.steady_integral(ss.P, theta_ref, ss.theta)]
+        return _assemble(sys, parts)
 
     return _finish(sys, p, trim_state)

@@ -23,13 +23,8 @@ from .gusts import PAPER_GUSTS, GustFamily, schedule
 from .loops import closed_loop, constant_pressure_loop, observer_test_loop
 from .metrics import lift_coefficient, rmse, settling_time, window_mean
 from .params import OBSERVER_TEST, STEP_TEST, ObserverTestSpec, StepSpec, WingParams
-from .physics.lift import lift_force, lift_inverse
-from .physics.statics import (
-    UnreachableLiftError,
-    equilibrium_theta,
-    full_rejection_range,
-    trim,
-)
+from .physics.lift import lift_force
+from .physics.statics import controlled_steady_state, equilibrium_theta, full_rejection_range
 from .simulate import simulate
 
 __all__ = [
@@ -235,20 +230,10 @@ def steady_state_sweep(
     F_ref = p.F_ref if F_ref is None else F_ref
     P_hold = p.P_hold if P_hold is None else P_hold
     alphas = np.radians(np.arange(-15, 16)) if alphas is None else np.asarray(alphas, float)
-    Fc, Pc, sat = [], [], []
-    for a in alphas:
-        try:
-            tp = trim(F_ref, a, p)
-            Fc.append(tp.F_l)
-            Pc.append(tp.P)
-            sat.append(False)
-        except UnreachableLiftError:
-            hi = lift_inverse(F_ref, a, p) > equilibrium_theta(p.P_max, a, p)
-            P = p.P_max if hi else p.P_min
-            Fc.append(float(lift_force(equilibrium_theta(P, a, p), a, p)))
-            Pc.append(P)
-            sat.append(True)
-    Fc = np.array(Fc)
+    states = [controlled_steady_state(F_ref, a, p) for a in alphas]
+    Fc = np.array([s.F_l for s in states])
+    Pc = [s.P for s in states]
+    sat = [s.saturated for s in states]
     Fu = lift_force(equilibrium_theta(P_hold, alphas, p), alphas, p)
     return {
         "alpha": alphas,

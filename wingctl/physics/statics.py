@@ -20,8 +20,10 @@ from .lift import lift_force, lift_inverse, lift_torque
 from .stiffness import tail_stiffness, tube_stiffness
 
 __all__ = [
+    "ControlledSteadyState",
     "TrimPoint",
     "UnreachableLiftError",
+    "controlled_steady_state",
     "equilibrium_pressure",
     "equilibrium_theta",
     "full_rejection_range",
@@ -153,6 +155,42 @@ def trim(F_ref: float, alpha: float, params: WingParams) -> TrimPoint:
     theta = float(lift_inverse(F_ref, alpha, params))
     P = equilibrium_pressure(theta, alpha, params)
     return TrimPoint(theta=theta, P=P, F_l=float(F_ref), alpha=float(alpha))
+
+
+@dataclass(frozen=True)
+class ControlledSteadyState(TrimPoint):
+    """The steady state a saturated lift controller reaches (see :func:`controlled_steady_state`).
+
+    ``saturated`` tells whether the pressure sits at a limit; ``F_l`` is then the lift
+    actually reached, not the reference.
+    """
+
+    saturated: bool = False
+
+
+def controlled_steady_state(
+    F_ref: float, alpha: float, params: WingParams
+) -> ControlledSteadyState:
+    """Where a lift controller with pressure limits settles, for F_ref (N) at alpha (rad).
+
+    The trim when it exists.  Otherwise the pressure sits at the limit on the
+    reference's side (P_max when the required curvature exceeds what P_max gives,
+    else P_min) and the lift is what that pressure gives.  This is the steady state of
+    :func:`wingctl.closed_loop`, whose back-calculation anti-windup holds the
+    integrator at the limit.
+    """
+    try:
+        tp = trim(F_ref, alpha, params)
+        return ControlledSteadyState(tp.theta, tp.P, tp.F_l, tp.alpha, False)
+    except UnreachableLiftError:
+        wants_more = lift_inverse(F_ref, alpha, params) > equilibrium_theta(
+            params.P_max, alpha, params
+        )
+        P = params.P_max if wants_more else params.P_min
+        th = float(equilibrium_theta(P, alpha, params))
+        return ControlledSteadyState(
+            th, P, float(lift_force(th, alpha, params)), float(alpha), True
+        )
 
 
 def full_rejection_range(F_ref: float, params: WingParams) -> tuple[float, float]:

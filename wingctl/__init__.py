@@ -12,9 +12,12 @@ The public API follows the paper's block diagram:
 - :func:`simulate` - stiff-aware simulation with named inputs;
 - statics: :func:`trim`, :func:`equilibrium_theta`, :func:`lift_range`,
   :func:`full_rejection_range`;
-- fits: :func:`fit_lift_models`, :func:`load_table_i`.
+- fits: :func:`fit_lift_models`, :func:`load_table_i`;
+- linear analysis (:mod:`wingctl.analysis`): :func:`analyse`, :class:`Analyser`,
+  :func:`envelope`.
 """
 
+from .analysis import Analyser, LinearAnalysis, analyse, envelope
 from .blocks import actuator, eskin, lift_inversion, observer, pi_controller, wing
 from .errors import (
     OperatingPointError,
@@ -37,7 +40,9 @@ __version__ = "0.1.0"
 
 __all__ = [
     "PAPER",
+    "Analyser",
     "LiftFit",
+    "LinearAnalysis",
     "OperatingPointError",
     "ParameterError",
     "SimulationError",
@@ -47,8 +52,10 @@ __all__ = [
     "WingctlError",
     "__version__",
     "actuator",
+    "analyse",
     "closed_loop",
     "constant_pressure_loop",
+    "envelope",
     "equilibrium_theta",
     "eskin",
     "fit_lift_models",

@@ -5,6 +5,7 @@ No pyplot state is used, so the figures work headless, in notebooks
 Angles are shown in degrees; everything is computed in radians.
 """
 
+from .analysis import plot_bode_margins, plot_envelope_maps, plot_envelope_poles
 from .model import plot_table_i
 from .scenarios import (
     plot_gust_sensitivity,
@@ -15,6 +16,9 @@ from .scenarios import (
 )
 
 __all__ = [
+    "plot_bode_margins",
+    "plot_envelope_maps",
+    "plot_envelope_poles",
     "plot_gust_sensitivity",
     "plot_gusts",
     "plot_observer_test",

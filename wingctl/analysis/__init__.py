@@ -1,0 +1,64 @@
+"""Linear analysis of the gust-rejection loop: the findop -> linearize -> margin workflow.
+
+- :mod:`.operating`: operating points, in closed form (``trim``) and with
+  ``ct.find_operating_point`` on the open and closed loop;
+- :mod:`.linear`: the loop with its connections torn open, linearised with
+  ``ct.linearize(..., copy_names=True)`` (central differences), and the
+  linear systems obtained by closing some of the breaks again;
+- :mod:`.margins`: margins (``ct.stability_margins``), stable gain
+  intervals, bandwidths, disturbance rejection, damping;
+- :mod:`.point`: everything at one operating point (:class:`Analyser`,
+  :func:`analyse`);
+- :mod:`.envelope`: the sweep over angle of attack and lift reference.
+"""
+
+from .envelope import DEFAULT_LIFT_REFS, Envelope, envelope, format_envelope
+from .linear import BREAKS, close, linearize, select, torn_loop
+from .margins import (
+    Margins,
+    Rejection,
+    bandwidth,
+    damping,
+    dc_gain,
+    frequency_response,
+    loop_margins,
+    minimal_tf,
+    rejection,
+)
+from .operating import (
+    OperatingPoint,
+    find_closed_loop_operating_point,
+    find_open_loop_operating_point,
+    operating_point,
+)
+from .point import Analyser, LinearAnalysis, analyse, loop_transfer, observer_error_dynamics
+
+__all__ = [
+    "BREAKS",
+    "DEFAULT_LIFT_REFS",
+    "Analyser",
+    "Envelope",
+    "LinearAnalysis",
+    "Margins",
+    "OperatingPoint",
+    "Rejection",
+    "analyse",
+    "bandwidth",
+    "close",
+    "damping",
+    "dc_gain",
+    "envelope",
+    "find_closed_loop_operating_point",
+    "find_open_loop_operating_point",
+    "format_envelope",
+    "frequency_response",
+    "linearize",
+    "loop_margins",
+    "loop_transfer",
+    "minimal_tf",
+    "observer_error_dynamics",
+    "operating_point",
+    "rejection",
+    "select",
+    "torn_loop",
+]

@@ -1,0 +1,326 @@
+"""Linearisation of the loop and the linear systems cut out of it.
+
+The paper's loop (Fig. 6) is built once more from its blocks, but with four
+connections *torn open* (:func:`torn_loop`).  Each torn connection becomes
+an output (the signal as produced) and an input with the suffix ``_in`` (the
+signal as received):
+
+==============  =============================  ===========================================
+break           produced by                    received by
+==============  =============================  ===========================================
+``P_cmd``       ``controller.P_cmd``           ``actuator.P_cmd``
+``theta_meas``  ``eskin.theta_meas``           ``observer.theta_meas``, ``controller.theta_meas``
+``alpha_hat``   ``observer.alpha_hat``         ``reference.alpha_hat``
+``theta_ref``   ``reference.theta_ref``        ``controller.theta_ref``
+==============  =============================  ===========================================
+
+The torn loop is linearised once per operating point with
+``ct.linearize(..., copy_names=True)`` (:func:`linearize`, central
+differences), and every linear system the analysis needs (the closed loop,
+the loop broken at the pressure command or at the curvature measurement,
+the curvature loop, the loop with alpha known) is obtained by closing some
+of the breaks again in the linear model (:func:`close`): an exact matrix
+operation, so one linearisation serves them all.  The tests check that
+closing every break reproduces ``ct.linearize`` of :func:`wingctl.closed_loop`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping, Sequence
+
+import control as ct
+import numpy as np
+
+from ..blocks import actuator, eskin, lift_inversion, observer, pi_controller, wing
+from ..interconnect import interconnect
+from ..params import WingParams
+
+__all__ = [
+    "BREAKS",
+    "close",
+    "linearize",
+    "select",
+    "torn_loop",
+]
+
+#: The loop's torn connections: name -> (producing "block.signal", receiving ones).
+BREAKS: dict[str, tuple[str, tuple[str, ...]]] = {
+    "P_cmd": ("controller.P_cmd", ("actuator.P_cmd",)),
+    "theta_meas": ("eskin.theta_meas", ("observer.theta_meas", "controller.theta_meas")),
+    "alpha_hat": ("observer.alpha_hat", ("reference.alpha_hat",)),
+    "theta_ref": ("reference.theta_ref", ("controller.theta_ref",)),
+}
+
+#: Central-difference step of :func:`linearize` (states and inputs in SI units).
+LINEARIZE_EPS = 1e-6
+
+
+def torn_loop(
+    params: WingParams | None = None,
+    Q=None,
+    R: float | None = None,
+    name: str = "torn_loop",
+) -> ct.InterconnectedSystem:
+    """The paper's loop with the connections of :data:`BREAKS` torn open.
+
+    Parameters
+    ----------
+    params : WingParams, optional
+        Default: the paper's wing, gains and limits.
+    Q, R : optional
+        Observer tuning, see :func:`wingctl.observer`.
+    name : str
+        System name.
+
+    Returns
+    -------
+    control.InterconnectedSystem
+        Same blocks and state order as :func:`wingctl.closed_loop` (its states
+        can be used directly).  Inputs ``F_ref``, ``alpha``, ``theta_noise``,
+        ``P_cmd_in``, ``theta_meas_in``, ``alpha_hat_in``, ``theta_ref_in``;
+        outputs ``theta``, ``F_l``, ``P``, ``P_cmd``, ``theta_meas``,
+        ``alpha_hat``, ``theta_ref``.  Closing every break (output ``X`` into
+        input ``X_in``) gives back the closed loop.
+
+    Examples
+    --------
+    >>> from wingctl.analysis import torn_loop
+    >>> sys = torn_loop()
+    >>> sys.input_labels[3:]
+    ['P_cmd_in', 'theta_meas_in', 'alpha_hat_in', 'theta_ref_in']
+    """
+    from ..blocks._common import resolve
+
+    p = resolve(params)
+    blocks = [
+        actuator(p),
+        wing(p),
+        eskin(p),
+        observer(p, Q, R),
+        lift_inversion(p),
+        pi_controller(p),
+    ]
+    connections = [
+        ["wing.P", "actuator.P"],
+        ["observer.P", "actuator.P"],
+        ["eskin.theta", "wing.theta"],
+    ]
+    inplist: list = ["reference.F_ref", "wing.alpha", "eskin.theta_noise"]
+    inputs = ["F_ref", "alpha", "theta_noise"]
+    outlist = ["wing.theta", "wing.F_l", "actuator.P"]
+    outputs = ["theta", "F_l", "P"]
+    for brk, (src, dests) in BREAKS.items():
+        inplist.append(list(dests))
+        inputs.append(f"{brk}_in")
+        outlist.append(src)
+        outputs.append(brk)
+    sys = interconnect(
+        blocks,
+        connections=connections,
+        inplist=inplist,
+        inputs=inputs,
+        outlist=outlist,
+        outputs=outputs,
+        # the observer's theta_hat and theta_dot_hat are diagnostics, unused here
+        ignore_outputs=["observer.theta_hat", "observer.theta_dot_hat"],
+        name=name,
+    )
+    sys.wing_params = p
+    return sys
+
+
+def linearize(
+    sys: ct.InputOutputSystem, x0, u0, *, eps: float = LINEARIZE_EPS, name: str | None = None
+) -> ct.StateSpace:
+    """``ct.linearize(sys, x0, u0, copy_names=True)`` with central differences.
+
+    python-control's ``linearize`` takes one-sided differences.  The EKF's
+    Riccati equation is quadratic in the covariance (entries ~1e-4 against a
+    1e-6 step), so one-sided differences bias its Jacobian by up to 0.05 %
+    (e.g. -2001 for -2000) and its modes by about 0.5 %.  The mean of the
+    forward (``eps``) and backward (``-eps``) linearisations is exact for a
+    quadratic and second-order accurate in general.
+
+    Parameters
+    ----------
+    sys : control.InputOutputSystem
+        The system.
+    x0, u0 : array_like
+        State and input at which to linearise (need not be an equilibrium).
+    eps : float
+        Step, in the states' and inputs' own units (> 0).
+    name : str, optional
+        Name of the result (default: python-control's ``<name>$linearized``).
+
+    Returns
+    -------
+    control.StateSpace
+        With the signal and state names of ``sys``.
+    """
+    if not (np.isfinite(eps) and eps > 0):
+        raise ValueError(f"eps = {eps!r} must be a finite number > 0")
+    fwd = ct.linearize(sys, x0, u0, eps=eps, copy_names=True)
+    bwd = ct.linearize(sys, x0, u0, eps=-eps)
+    return _named(
+        0.5 * (fwd.A + bwd.A),
+        0.5 * (fwd.B + bwd.B),
+        0.5 * (fwd.C + bwd.C),
+        0.5 * (fwd.D + bwd.D),
+        fwd.input_labels,
+        fwd.output_labels,
+        fwd.state_labels,
+        fwd.name if name is None else name,
+    )
+
+
+def _named(A, B, C, D, inputs, outputs, states, name) -> ct.StateSpace:
+    n, m, q = A.shape[0], B.shape[1], C.shape[0]
+    return ct.ss(
+        np.reshape(A, (n, n)),
+        np.reshape(B, (n, m)),
+        np.reshape(C, (q, n)),
+        np.reshape(D, (q, m)),
+        inputs=list(inputs),
+        outputs=list(outputs),
+        states=list(states),
+        name=name,
+    )
+
+
+def _index(labels: Sequence[str], names: Iterable[str], kind: str) -> list[int]:
+    labels = list(labels)
+    out = []
+    for n in names:
+        if n not in labels:
+            raise ValueError(f"unknown {kind} {n!r}; the system's {kind}s are {labels}")
+        out.append(labels.index(n))
+    return out
+
+
+def close(
+    lin: ct.StateSpace,
+    breaks: Iterable[str] = (),
+    *,
+    substitute: Mapping[str, str] | None = None,
+    name: str | None = None,
+) -> ct.StateSpace:
+    """Close torn connections of a linearised :func:`torn_loop`.
+
+    Parameters
+    ----------
+    lin : control.StateSpace
+        A linearisation with inputs ``X_in`` and outputs ``X`` for each break.
+    breaks : iterable of str
+        Breaks to close: output ``X`` is fed to input ``X_in`` (unit gain, as
+        in the loop), and ``X_in`` disappears from the inputs.
+    substitute : mapping, optional
+        ``{input: other_input}``: feed ``input`` from the external
+        ``other_input`` instead (e.g. ``{"alpha_hat_in": "alpha"}``: the lift
+        inversion sees the true angle of attack).
+    name : str, optional
+        Name of the result.
+
+    Returns
+    -------
+    control.StateSpace
+        Same states; the remaining inputs and all outputs, with names.
+    """
+    breaks = list(breaks)
+    ins, outs = list(lin.input_labels), list(lin.output_labels)
+    A, B, C, D = (np.array(m, dtype=float) for m in (lin.A, lin.B, lin.C, lin.D))
+    for a, b in (substitute or {}).items():
+        ia, ib = _index(ins, [a, b], "input")
+        B[:, ib] += B[:, ia]
+        D[:, ib] += D[:, ia]
+    iI = _index(ins, [f"{b}_in" for b in breaks], "input")
+    iO = _index(outs, breaks, "output")
+    gone = set(iI) | set(_index(ins, list(substitute or {}), "input"))
+    keep = [i for i in range(len(ins)) if i not in gone]
+    if iI:
+        # u_I = y_O = C_O x + D_O,keep u_keep + D_O,I u_I
+        M = np.linalg.inv(np.eye(len(iI)) - D[np.ix_(iO, iI)])
+        BI, DI = B[:, iI], D[:, iI]
+        Cx = M @ C[iO]
+        Du = M @ D[np.ix_(iO, keep)]
+        A = A + BI @ Cx
+        Bk = B[:, keep] + BI @ Du
+        C = C + DI @ Cx
+        Dk = D[:, keep] + DI @ Du
+    else:
+        Bk, Dk = B[:, keep], D[:, keep]
+    return _named(
+        A,
+        Bk,
+        C,
+        Dk,
+        [ins[i] for i in keep],
+        outs,
+        lin.state_labels,
+        name or f"{lin.name}_closed",
+    )
+
+
+def select(
+    lin: ct.StateSpace,
+    inputs: Sequence[str],
+    outputs: Sequence[str],
+    *,
+    reduce: bool = True,
+    name: str | None = None,
+) -> ct.StateSpace:
+    """The sub-system from ``inputs`` to ``outputs``, without its disconnected states.
+
+    With ``reduce`` (default), states that the inputs cannot reach, or that
+    cannot reach the outputs, through the *structural* non-zeros of A, B and
+    C are removed.  This is exact (no tolerance: the removed states are
+    exactly uncontrollable or unobservable), and it is what keeps, e.g., the
+    EKF's covariance out of every transfer function: at an equilibrium the
+    innovation is zero, so the covariance does not feed the estimate.
+    Pole-zero cancellations that are not structural (the PI zero on the
+    actuator pole) are kept, so they can be seen.
+
+    Parameters
+    ----------
+    lin : control.StateSpace
+        A named linear system.
+    inputs, outputs : sequence of str
+        Signal names.
+    reduce : bool
+        Remove the structurally disconnected states.
+    name : str, optional
+        Name of the result.
+
+    Returns
+    -------
+    control.StateSpace
+        Named inputs, outputs and the kept states.
+    """
+    iu = _index(lin.input_labels, inputs, "input")
+    iy = _index(lin.output_labels, outputs, "output")
+    A, B, C, D = lin.A, lin.B[:, iu], lin.C[iy], lin.D[np.ix_(iy, iu)]
+    keep = np.arange(A.shape[0])
+    if reduce:
+        S = A != 0  # S[i, j]: state j drives state i
+        reach = _closure(S, np.any(B != 0, axis=1))
+        observe = _closure(S.T, np.any(C != 0, axis=0))
+        keep = np.flatnonzero(reach & observe)
+    return _named(
+        A[np.ix_(keep, keep)],
+        B[keep],
+        C[:, keep],
+        D,
+        inputs,
+        outputs,
+        [lin.state_labels[i] for i in keep],
+        name or f"{lin.name}_sub",
+    )
+
+
+def _closure(S: np.ndarray, seed: np.ndarray) -> np.ndarray:
+    """States reachable from ``seed`` along edges j -> i where S[i, j]."""
+    mark = seed.copy()
+    while True:
+        new = mark | np.any(S[:, mark], axis=1)
+        if (new == mark).all():
+            return mark
+        mark = new

@@ -1,0 +1,354 @@
+"""The linear analysis of the loop at one operating point.
+
+:class:`Analyser` builds the loops of a wing once; :meth:`Analyser.analyse`
+trims, linearises the torn loop (:func:`wingctl.analysis.linear.torn_loop`)
+with central differences and derives from that one linearisation:
+
+- the loop transfer functions broken at the pressure command and at the
+  curvature measurement, and their margins;
+- the bandwidths of the actuated wing (P_cmd -> theta) and of the closed
+  curvature loop (theta_ref -> theta);
+- the gust path alpha -> F_l with and without control and the
+  disturbance-rejection measures;
+- the closed-loop poles, the poles with alpha known (the controller's), the
+  observer's error poles A - K C and the covariance modes.
+
+:func:`analyse` is the one-call form.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import control as ct
+import numpy as np
+
+from ..blocks._common import resolve
+from ..loops import closed_loop
+from ..params import WingParams
+from .linear import BREAKS, close, linearize, select, torn_loop
+from .margins import Margins, Rejection, bandwidth, damping, loop_margins, rejection
+from .operating import OperatingPoint, operating_point
+
+__all__ = ["Analyser", "LinearAnalysis", "analyse", "loop_transfer", "observer_error_dynamics"]
+
+_SIGMA = ("00", "01", "02", "11", "12", "22")
+
+
+def _negate(sys: ct.StateSpace, name: str) -> ct.StateSpace:
+    return ct.ss(
+        sys.A,
+        sys.B,
+        -sys.C,
+        -sys.D,
+        inputs=sys.input_labels,
+        outputs=sys.output_labels,
+        states=sys.state_labels,
+        name=name,
+    )
+
+
+def loop_transfer(lin: ct.StateSpace, at: str) -> ct.StateSpace:
+    """The loop transfer function of a linearised torn loop, broken at ``at``.
+
+    Every other break of :data:`BREAKS` is closed; ``L = -G`` where G is the
+    response of the signal ``at`` to its input ``at_in``, so the closed loop
+    is ``1/(1 + L)`` and L has positive gain at low frequency.
+
+    Parameters
+    ----------
+    lin : control.StateSpace
+        The linearised :func:`~wingctl.analysis.linear.torn_loop`.
+    at : {"P_cmd", "theta_meas"}
+        Where to break the loop.
+
+    Returns
+    -------
+    control.StateSpace
+        SISO, input ``at_in``, output ``at``; states structurally disconnected
+        from the loop (the covariance) removed.
+    """
+    if at not in ("P_cmd", "theta_meas"):
+        raise ValueError(f"at = {at!r}: the loop is broken at 'P_cmd' or 'theta_meas'")
+    others = [b for b in BREAKS if b != at]
+    G = select(close(lin, others), [f"{at}_in"], [at])
+    return _negate(G, f"L_{at}")
+
+
+def observer_error_dynamics(obs_kernel, op: OperatingPoint) -> tuple[np.ndarray, np.ndarray]:
+    """(A - K C, K) of the EKF at an operating point's steady covariance.
+
+    Parameters
+    ----------
+    obs_kernel : wingctl.blocks.observer.EKFKernel
+        The observer's kernel (``observer(...).kernel``).
+    op : OperatingPoint
+        Where (its covariance is the steady one).
+
+    Returns
+    -------
+    (ndarray (3, 3), ndarray (3,))
+        Error-dynamics matrix and Kalman gain ``Sigma C^T / R`` (1/s).
+    """
+    A = obs_kernel.system_matrix(op.value("observer_theta_hat"), 0.0, op.P, op.alpha)
+    K = op.covariance[:, 0] / obs_kernel.R
+    return A - np.outer(K, [1.0, 0.0, 0.0]), K
+
+
+def _sort(p: np.ndarray) -> np.ndarray:
+    p = np.asarray(p, dtype=complex)
+    return p[np.lexsort((p.imag, p.real))]
+
+
+def _pairs(p) -> list[list[float]]:
+    return [[float(z.real), float(z.imag)] for z in _sort(p)]
+
+
+def _json(v: float) -> float | None:
+    """JSON has no inf/nan: they become null (None)."""
+    return float(v) if math.isfinite(v) else None
+
+
+@dataclass(frozen=True)
+class LinearAnalysis:
+    """Linear analysis of the loop at one operating point (see :class:`Analyser`).
+
+    Attributes
+    ----------
+    op : OperatingPoint
+        Where.
+    torn : control.StateSpace
+        The torn loop's linearisation, from which everything else follows.
+    closed_loop : control.StateSpace
+        Every break closed: inputs F_ref, alpha, theta_noise.
+    loop_P, loop_theta : control.StateSpace
+        Loop transfer functions broken at the pressure command and at the
+        curvature measurement (closed loop 1/(1 + L)).
+    margins_P, margins_theta : Margins
+        Their margins.
+    actuated_wing, curvature_loop : control.StateSpace
+        P_cmd -> theta (actuator and wing) and theta_ref -> theta (the closed
+        curvature loop, observer path open).
+    bandwidth_P_cmd_theta, bandwidth_theta_ref_theta : float
+        Their -3 dB bandwidths, rad/s.
+    gust_open, gust_closed : control.StateSpace
+        alpha -> F_l at constant pressure and with control.
+    rejection : Rejection
+        Disturbance-rejection measures.
+    known_alpha : control.StateSpace
+        The loop with alpha fed to the lift inversion instead of alpha_hat.
+    poles, known_alpha_poles, observer_poles, covariance_poles : ndarray
+        Closed-loop poles (all states), the controller's (alpha known), the
+        observer's error poles eig(A - K C), and the covariance modes (the
+        closed loop's covariance block), rad/s.
+    observer_gain : ndarray (3,)
+        Steady Kalman gain K, 1/s.
+    """
+
+    op: OperatingPoint
+    torn: ct.StateSpace = field(repr=False)
+    closed_loop: ct.StateSpace = field(repr=False)
+    loop_P: ct.StateSpace = field(repr=False)
+    loop_theta: ct.StateSpace = field(repr=False)
+    margins_P: Margins
+    margins_theta: Margins
+    actuated_wing: ct.StateSpace = field(repr=False)
+    curvature_loop: ct.StateSpace = field(repr=False)
+    bandwidth_P_cmd_theta: float
+    bandwidth_theta_ref_theta: float
+    gust_open: ct.StateSpace = field(repr=False)
+    gust_closed: ct.StateSpace = field(repr=False)
+    rejection: Rejection
+    known_alpha: ct.StateSpace = field(repr=False)
+    poles: np.ndarray = field(repr=False)
+    known_alpha_poles: np.ndarray = field(repr=False)
+    observer_poles: np.ndarray = field(repr=False)
+    covariance_poles: np.ndarray = field(repr=False)
+    observer_gain: np.ndarray = field(repr=False)
+
+    @property
+    def slowest_pole(self) -> complex:
+        """The closed-loop pole with the largest real part, rad/s."""
+        return complex(_sort(self.poles)[-1])
+
+    @property
+    def least_damped_pole(self) -> complex:
+        """The closed-loop pole with the smallest damping ratio, rad/s."""
+        return complex(self.poles[int(np.argmin(damping(self.poles)))])
+
+    def summary(self) -> dict:
+        """JSON-ready numbers (inf and nan as None): the ``wingctl analyse --json`` keys."""
+        mP, mT, rj = self.margins_P, self.margins_theta, self.rejection
+        s, d = self.slowest_pole, self.least_damped_pole
+        return {
+            "F_ref_N": self.op.F_ref,
+            "alpha_rad": self.op.alpha,
+            "theta_rad": self.op.theta,
+            "P_Pa": self.op.P,
+            "crossover_rad_s": _json(mP.crossover),
+            "phase_margin_deg": _json(mP.phase_margin_deg),
+            "gain_margin_db": _json(mP.gain_margin_db),
+            "gain_margin_freq_rad_s": _json(mP.gain_margin_freq),
+            "stability_margin": _json(mP.stability_margin),
+            "theta_meas_crossover_rad_s": _json(mT.crossover),
+            "theta_meas_phase_margin_deg": _json(mT.phase_margin_deg),
+            "theta_meas_gain_margin_db": _json(mT.gain_margin_db),
+            "theta_meas_gain_margin_freq_rad_s": _json(mT.gain_margin_freq),
+            "theta_meas_gain_range": [_json(mT.gain_lower), _json(mT.gain_upper)],
+            "theta_meas_stability_margin": _json(mT.stability_margin),
+            "bandwidth_P_cmd_theta_rad_s": _json(self.bandwidth_P_cmd_theta),
+            "bandwidth_theta_ref_theta_rad_s": _json(self.bandwidth_theta_ref_theta),
+            "rejection_bandwidth_rad_s": _json(rj.bandwidth),
+            "rejection_limit_rad_s": _json(rj.limit),
+            "rejection_peak": _json(rj.peak),
+            "rejection_peak_freq_rad_s": _json(rj.peak_freq),
+            "slowest_pole": [s.real, s.imag],
+            "least_damped_pole": [d.real, d.imag],
+            "min_damping": float(damping([d])[0]),
+            "closed_loop_poles": _pairs(self.poles),
+            "known_alpha_poles": _pairs(self.known_alpha_poles),
+            "observer_poles": _pairs(self.observer_poles),
+            "covariance_poles": _pairs(self.covariance_poles),
+            "observer_gain": [float(k) for k in self.observer_gain],
+        }
+
+
+class Analyser:
+    """The loops of one wing, built once, linearised at any operating point.
+
+    Parameters
+    ----------
+    params : WingParams, optional
+        Default: the paper's wing, gains and observer tuning.
+    Q, R : optional
+        Observer tuning overrides (see :func:`wingctl.observer`).
+
+    Examples
+    --------
+    >>> from wingctl.analysis import Analyser
+    >>> an = Analyser()
+    >>> res = an.analyse(0.2, 0.0)
+    >>> round(res.margins_P.phase_margin_deg, 1), round(res.margins_P.gain_margin_db, 1)
+    (51.6, 43.7)
+    """
+
+    def __init__(self, params: WingParams | None = None, *, Q=None, R: float | None = None):
+        self.params = resolve(params)
+        self.loop = closed_loop(self.params, Q=Q, R=R)
+        self.torn = torn_loop(self.params, Q, R)
+        self.observer_kernel = next(s for s in self.loop.syslist if s.name == "observer").kernel
+        self._sigma_idx = [self.loop.state_labels.index(f"observer_Sigma_{k}") for k in _SIGMA]
+
+    def operating_point(self, F_ref: float, alpha: float) -> OperatingPoint:
+        """:func:`~wingctl.analysis.operating.operating_point` on this wing."""
+        return operating_point(F_ref, alpha, loop=self.loop)
+
+    def torn_inputs(self, op: OperatingPoint) -> np.ndarray:
+        """The torn loop's input vector at an operating point (the loop's own signals)."""
+        y = dict(
+            zip(self.loop.output_labels, self.loop._out(0.0, op.state, op.inputs), strict=True)
+        )
+        return np.r_[op.inputs, [y[b] for b in BREAKS]]
+
+    def linearize(self, op: OperatingPoint) -> ct.StateSpace:
+        """The torn loop linearised at ``op`` (central differences, named signals)."""
+        return linearize(self.torn, op.state, self.torn_inputs(op), name="torn_loop_lin")
+
+    def analyse(self, F_ref: float | None = None, alpha: float = 0.0) -> LinearAnalysis:
+        """Trim at (F_ref, alpha) and analyse; F_ref defaults to ``params.F_ref``.
+
+        Parameters
+        ----------
+        F_ref : float, optional
+            Lift reference, N.
+        alpha : float
+            Angle of attack, rad.
+
+        Returns
+        -------
+        LinearAnalysis
+
+        Raises
+        ------
+        UnreachableLiftError
+            When the operating point does not exist or is saturated.
+        """
+        F_ref = self.params.F_ref if F_ref is None else F_ref
+        return self.at(self.operating_point(F_ref, alpha))
+
+    def at(self, op: OperatingPoint) -> LinearAnalysis:
+        """Analyse at a given operating point."""
+        lin = self.linearize(op)
+        cl = close(lin, BREAKS, name="closed_loop_lin")
+        L_P = loop_transfer(lin, "P_cmd")
+        L_T = loop_transfer(lin, "theta_meas")
+        aw = select(lin, ["P_cmd_in"], ["theta"], name="actuated_wing")
+        cu = select(
+            close(lin, ["P_cmd", "theta_meas", "alpha_hat"]),
+            ["theta_ref_in"],
+            ["theta"],
+            name="curvature_loop",
+        )
+        g_open = select(lin, ["alpha"], ["F_l"], name="gust_open")
+        g_closed = select(cl, ["alpha"], ["F_l"], name="gust_closed")
+        ka = select(
+            close(lin, ["P_cmd", "theta_meas", "theta_ref"], substitute={"alpha_hat_in": "alpha"}),
+            ["F_ref", "alpha"],
+            ["theta", "F_l"],
+            name="known_alpha",
+        )
+        A_err, K = observer_error_dynamics(self.observer_kernel, op)
+        poles = np.linalg.eigvals(cl.A)
+        sig = self._sigma_idx
+        return LinearAnalysis(
+            op=op,
+            torn=lin,
+            closed_loop=cl,
+            loop_P=L_P,
+            loop_theta=L_T,
+            margins_P=loop_margins(L_P),
+            margins_theta=loop_margins(L_T),
+            actuated_wing=aw,
+            curvature_loop=cu,
+            bandwidth_P_cmd_theta=bandwidth(aw),
+            bandwidth_theta_ref_theta=bandwidth(cu),
+            gust_open=g_open,
+            gust_closed=g_closed,
+            rejection=rejection(g_closed, g_open),
+            known_alpha=ka,
+            poles=_sort(poles),
+            known_alpha_poles=_sort(np.linalg.eigvals(ka.A)),
+            observer_poles=_sort(np.linalg.eigvals(A_err)),
+            covariance_poles=_sort(np.linalg.eigvals(cl.A[np.ix_(sig, sig)])),
+            observer_gain=K,
+        )
+
+
+def analyse(
+    F_ref: float | None = None, alpha: float = 0.0, params: WingParams | None = None
+) -> LinearAnalysis:
+    """Linear analysis of the paper's loop at one operating point.
+
+    Parameters
+    ----------
+    F_ref : float, optional
+        Lift reference, N (default ``params.F_ref``, 0.2 N).
+    alpha : float
+        Angle of attack, rad.
+    params : WingParams, optional
+        Default: the paper's wing.
+
+    Returns
+    -------
+    LinearAnalysis
+        Margins, bandwidths, rejection and poles; ``.summary()`` for a dict.
+
+    Examples
+    --------
+    >>> import wingctl
+    >>> res = wingctl.analyse(0.2, 0.0)
+    >>> round(res.margins_P.crossover, 2), round(res.bandwidth_P_cmd_theta, 3)
+    (3.15, 0.917)
+    """
+    return Analyser(params).analyse(F_ref, alpha)

@@ -1,0 +1,125 @@
+"""``wingctl analyse``: margins, bandwidths and poles of the linearised loop."""
+
+from __future__ import annotations
+
+import json
+import math
+
+from ._main import finite, load_params
+
+HELP_JSON = (
+    "print JSON (SI units, frequencies in rad/s, margins in deg and dB; poles as "
+    "[re, im] lists). JSON has no infinity: an infinite gain margin (the phase never "
+    "crosses -180 deg) or a missing crossover is null"
+)
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "analyse",
+        help="linear analysis: margins, bandwidths and poles at an operating point",
+        description="Linearise the closed loop at (lift reference, alpha) and report the "
+        "loop's margins broken at the pressure command and at the curvature measurement, "
+        "the bandwidths, the disturbance-rejection limits and the closed-loop, "
+        "controller and observer poles.",
+    )
+    p.add_argument(
+        "--lift-ref",
+        type=finite("--lift-ref"),
+        metavar="N",
+        help="lift reference, N (default the configuration's F_ref)",
+    )
+    p.add_argument(
+        "--alpha",
+        type=finite("--alpha"),
+        default=0.0,
+        metavar="RAD",
+        help="angle of attack, rad (default 0)",
+    )
+    p.add_argument("--config", metavar="FILE", help="wing configuration (TOML)")
+    p.add_argument(
+        "--envelope",
+        action="store_true",
+        help="sweep alpha over the full-rejection range of each of the lift references "
+        "0.1, 0.15, 0.2, 0.25, 0.3 N (or --lift-ref only) and print the table",
+    )
+    p.add_argument("--json", action="store_true", help=HELP_JSON)
+    p.set_defaults(func=run)
+
+
+def _null(v):
+    if isinstance(v, float) and not math.isfinite(v):
+        return None
+    return v
+
+
+def run(args) -> int:
+    from ..analysis import DEFAULT_LIFT_REFS, Analyser, envelope, format_envelope
+
+    an = Analyser(load_params(args.config))
+    if args.envelope:
+        refs = DEFAULT_LIFT_REFS if args.lift_ref is None else [args.lift_ref]
+        env = envelope(lift_refs=refs, analyser=an)
+        if args.json:
+            rows = [{k: _null(v) for k, v in r.items()} for r in env.rows]
+            print(json.dumps(rows, indent=1))
+        else:
+            print(format_envelope(env))
+        return 0
+    res = an.analyse(args.lift_ref, args.alpha)
+    s = res.summary()
+    if args.json:
+        print(json.dumps(s, indent=1))
+        return 0
+    print(_text(res, s))
+    return 0
+
+
+def _f(v, spec: str, unit: str = "") -> str:
+    return "none" if v is None else f"{format(v, spec)}{unit}"
+
+
+def _text(res, s: dict) -> str:
+    op = res.op
+    mT = res.margins_theta
+    lines = [
+        f"operating point: F_ref = {op.F_ref:g} N, alpha = {op.alpha:g} rad "
+        f"({math.degrees(op.alpha):.2f} deg), theta = {op.theta:.4f} rad, P = {op.P:.1f} Pa",
+        "loop broken at the pressure command:",
+        f"  phase margin {_f(s['phase_margin_deg'], '.1f', ' deg')} at "
+        f"{_f(s['crossover_rad_s'], '.3f', ' rad/s')}",
+        f"  gain margin  {_f(s['gain_margin_db'], '.1f', ' dB')} at "
+        f"{_f(s['gain_margin_freq_rad_s'], '.2f', ' rad/s')}",
+        f"  stability margin (min |1 + L|) {_f(s['stability_margin'], '.3f')}",
+        "loop broken at the curvature measurement:",
+        f"  phase margin {_f(s['theta_meas_phase_margin_deg'], '.1f', ' deg')} at "
+        f"{_f(s['theta_meas_crossover_rad_s'], '.3f', ' rad/s')}",
+        f"  stable for a gain factor in ({mT.gain_lower:.4g}, {mT.gain_upper:.4g}); "
+        f"{mT.rhp_poles} unstable open-loop pole(s)",
+        f"  stability margin (min |1 + L|) {_f(s['theta_meas_stability_margin'], '.3f')}",
+        "bandwidths (-3 dB):",
+        f"  P_cmd -> theta     {_f(s['bandwidth_P_cmd_theta_rad_s'], '.3f', ' rad/s')}",
+        f"  theta_ref -> theta {_f(s['bandwidth_theta_ref_theta_rad_s'], '.3f', ' rad/s')}",
+        "gust rejection (alpha -> F_l, with / without control):",
+        f"  -3 dB rejection bandwidth {_f(s['rejection_bandwidth_rad_s'], '.3f', ' rad/s')}, "
+        f"no reduction above {_f(s['rejection_limit_rad_s'], '.3f', ' rad/s')}, "
+        f"peak amplification {_f(s['rejection_peak'], '.3f')} at "
+        f"{_f(s['rejection_peak_freq_rad_s'], '.2f', ' rad/s')}",
+        "poles (rad/s):",
+        "  closed loop   " + _poles(res.poles),
+        "  alpha known   " + _poles(res.known_alpha_poles),
+        "  observer      " + _poles(res.observer_poles),
+        "  covariance    " + _poles(res.covariance_poles),
+        f"  least damped  zeta = {s['min_damping']:.3f}",
+    ]
+    return "\n".join(lines)
+
+
+def _poles(p) -> str:
+    out = []
+    for z in p:
+        if abs(z.imag) < 1e-9 * max(1.0, abs(z)):
+            out.append(f"{z.real:.4g}")
+        elif z.imag > 0:
+            out.append(f"{z.real:.4g}±{z.imag:.4g}j")
+    return ", ".join(out)

@@ -31,7 +31,14 @@ from .operating import (
     find_open_loop_operating_point,
     operating_point,
 )
-from .point import Analyser, LinearAnalysis, analyse, loop_transfer, observer_error_dynamics
+from .point import (
+    Analyser,
+    LinearAnalysis,
+    analyse,
+    loop_transfer,
+    lqe_gain,
+    observer_error_dynamics,
+)
 
 __all__ = [
     "BREAKS",
@@ -55,6 +62,7 @@ __all__ = [
     "linearize",
     "loop_margins",
     "loop_transfer",
+    "lqe_gain",
     "minimal_tf",
     "observer_error_dynamics",
     "operating_point",

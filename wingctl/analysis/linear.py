@@ -51,8 +51,12 @@ BREAKS: dict[str, tuple[str, tuple[str, ...]]] = {
     "theta_ref": ("reference.theta_ref", ("controller.theta_ref",)),
 }
 
-#: Central-difference step of :func:`linearize` (states and inputs in SI units).
-LINEARIZE_EPS = 1e-6
+#: Central-difference step of :func:`linearize` (states and inputs in SI units):
+#: 2**-20 (about 9.5e-7), a power of two, so that x +- eps is exact for every
+#: |x| < 2**32 (pressures of 5e4 Pa included).  With python-control's 1e-6 the
+#: step itself is rounded by up to 4e-6 relative at 5e4 Pa, which showed as a
+#: pole at -1.00000034 instead of -1/tau_p.
+LINEARIZE_EPS = 2.0**-20
 
 
 def torn_loop(

@@ -68,9 +68,10 @@ class Margins:
     crossover : float
         Gain-crossover frequency, rad/s (nan if none).
     stability_margin : float
-        Smallest distance of L(jw) to -1 (= 1 / peak sensitivity).
+        Smallest distance of L(jw) to -1 over 0 <= w <= inf (= 1 / peak
+        sensitivity).
     stability_margin_freq : float
-        Where that distance is smallest, rad/s.
+        Where that distance is smallest, rad/s (0 or inf at an end).
     gain_lower, gain_upper : float
         Stable gain interval (0 and inf when unbounded).
     rhp_poles : int
@@ -181,7 +182,7 @@ def loop_margins(L: ct.StateSpace | ct.TransferFunction) -> Margins:
     >>> from wingctl.analysis import loop_margins
     >>> m = loop_margins(ct.tf([4.0], [1.0, 4.0, 0.0]))     # 4/(s(s+4))
     >>> round(m.phase_margin_deg, 1), m.gain_margin
-    (65.5, inf)
+    (76.3, inf)
     """
     if not L.issiso():
         raise ValueError(f"a loop transfer function must be SISO, got {L.ninputs}x{L.noutputs}")
@@ -201,11 +202,16 @@ def loop_margins(L: ct.StateSpace | ct.TransferFunction) -> Margins:
         p, pw = float(pm[j]), float(wgc[j])
     else:
         p, pw = math.inf, math.nan
-    if sm.size:
-        k = int(np.argmin(sm))
-        s, sw = float(sm[k]), float(wms[k])
-    else:
-        s, sw = math.nan, math.nan
+    # ct.stability_margins returns the interior minima of |1 + L(jw)| only; the
+    # distance may be smallest at w = 0 (the loop at the e-skin) or w -> inf
+    cands = [(float(v), float(f)) for v, f in zip(sm, wms, strict=True)]
+    L0 = complex(T(0.0)) if np.all(np.abs(poles) > 0) else complex(math.inf)
+    if math.isfinite(abs(L0)):
+        cands.append((abs(1.0 + L0), 0.0))
+    num, den = T.num[0][0], T.den[0][0]
+    L_inf = num[0] / den[0] if len(np.trim_zeros(num, "f")) == len(den) else 0.0
+    cands.append((abs(1.0 + L_inf), math.inf))
+    s, sw = min(cands)
     lower = float(gm[gm < 1].max()) if np.any(gm < 1) else 0.0
     upper = float(gm[gm > 1].min()) if np.any(gm > 1) else math.inf
     rhp = int(np.sum(np.real(poles) > 0))

@@ -47,9 +47,15 @@ __all__ = [
 #: than this to a pressure limit would straddle the saturation's kink.
 SATURATION_GUARD_PA = 5.0
 
-#: Largest accepted residual of ``dx/dt = 0``, each derivative divided by its
-#: state's typical size (``wingctl.simulate.state_scales``), 1/s.
+#: Largest accepted residual of ``dx/dt = 0``: each derivative divided by the
+#: larger of its state's value and typical size (``wingctl.simulate.state_scales``),
+#: i.e. a relative rate of change, 1/s.  The root finder is run to a relative
+#: step of 1e-13 (:data:`ROOT_OPTIONS`), which leaves residuals below 1e-8.
 RESIDUAL_TOL = 1e-6
+
+#: Options of scipy's ``root`` (method hybr) used by ``ct.find_operating_point``;
+#: its default xtol (1.5e-8) stops with relative rates up to 3e-4 1/s.
+ROOT_OPTIONS = {"xtol": 1e-13}
 
 
 @dataclass(frozen=True)
@@ -180,8 +186,14 @@ def operating_point(
     return op
 
 
+def _message(op) -> str:
+    """scipy's root message on one line."""
+    return " ".join(str(op.result.message).split())
+
+
 def _scaled_residual(sys, x, u) -> float:
-    r = np.asarray(sys._rhs(0.0, x, u), dtype=float) / state_scales(sys)
+    scale = np.maximum(np.abs(np.asarray(x, dtype=float)), state_scales(sys))
+    r = np.asarray(sys._rhs(0.0, x, u), dtype=float) / scale
     return float(np.max(np.abs(r))) if r.size else 0.0
 
 
@@ -214,8 +226,8 @@ def find_open_loop_operating_point(
     Raises
     ------
     OperatingPointError
-        When the root finder fails or leaves a residual above 1e-6 (its
-        ``residual`` attribute holds it).
+        When the root finder fails or leaves a residual above
+        ``RESIDUAL_TOL`` (its ``residual`` attribute holds it).
     UnreachableLiftError
         When the solution needs a pressure outside [P_min, P_max].
     """
@@ -235,13 +247,14 @@ def find_open_loop_operating_point(
         iu=[sys.input_labels.index("alpha")],
         iy=[iF],
         return_result=True,
+        root_kwargs={"options": ROOT_OPTIONS},
     )
     x, u = np.asarray(op.states, float), np.asarray(op.inputs, float)
     res = max(_scaled_residual(sys, x, u), abs(float(op.outputs[iF]) - F_ref))
     if not op.result.success or not np.isfinite(res) or res > RESIDUAL_TOL:
         raise OperatingPointError(
             f"ct.find_operating_point found no open-loop operating point for F_l = {F_ref:g} N "
-            f"at alpha = {alpha:g} rad: {op.result.message.strip()} "
+            f"at alpha = {alpha:g} rad: {_message(op)} "
             f"(scaled residual {res:.3g})",
             residual=res,
         )
@@ -284,9 +297,10 @@ def find_closed_loop_operating_point(
         Default: the paper's wing.
     guess : ndarray, optional
         Starting state.  Default, independent of the closed-form trim: the
-        pressure and integrator at mid-range, the curvature and its estimate
-        at the lift inversion's reference, alpha_hat = alpha and the
-        covariance at the observer's P0.
+        pressure and integrator from :func:`find_open_loop_operating_point`
+        (mid-range if that fails), the curvature and its estimate at the
+        lift inversion's reference, alpha_hat = alpha and the covariance at
+        the observer's P0.
     loop : control.InterconnectedSystem, optional
         A ``closed_loop(params)`` already built.
 
@@ -300,8 +314,8 @@ def find_closed_loop_operating_point(
     Raises
     ------
     OperatingPointError
-        When the root finder fails, leaves a residual above 1e-6 (scaled by
-        each state's typical size), or converges to a covariance that is not
+        When the root finder fails, leaves a residual above ``RESIDUAL_TOL``
+        (relative rates, 1/s), or converges to a covariance that is not
         the stabilising Riccati solution (not positive definite, or A - K C
         not Hurwitz).
     """
@@ -310,21 +324,27 @@ def find_closed_loop_operating_point(
     p = loop.wing_params
     u = np.array([F_ref, alpha, 0.0])
     if guess is None:
-        Pm = 0.5 * (p.P_min + p.P_max)
+        # plant first (findop on the open loop), then the whole loop from there
         th = float(lift_inverse(F_ref, alpha, p))
+        try:
+            Pg = find_open_loop_operating_point(F_ref, alpha, p)["P"]
+        except (OperatingPointError, UnreachableLiftError):
+            Pg = 0.5 * (p.P_min + p.P_max)
         obs = next(s for s in loop.syslist if s.name == "observer")
-        guess = np.r_[Pm, th, 0.0, th, 0.0, alpha, covariance_to_states(obs.P0), Pm]
+        guess = np.r_[Pg, th, 0.0, th, 0.0, alpha, covariance_to_states(obs.P0), Pg]
     guess = np.asarray(guess, dtype=float)
     if guess.shape != (loop.nstates,):
         raise ValueError(f"guess must have {loop.nstates} entries, got shape {guess.shape}")
-    op = ct.find_operating_point(loop, guess, u, return_result=True)
+    op = ct.find_operating_point(
+        loop, guess, u, return_result=True, root_kwargs={"options": ROOT_OPTIONS}
+    )
     x = np.asarray(op.states, dtype=float)
     res = _scaled_residual(loop, x, u)
     where = f"F_ref = {F_ref:g} N, alpha = {alpha:g} rad"
     if not op.result.success or not np.isfinite(res) or res > RESIDUAL_TOL:
         raise OperatingPointError(
             f"ct.find_operating_point found no closed-loop operating point at {where}: "
-            f"{op.result.message.strip()} (scaled residual {res:.3g})",
+            f"{_message(op)} (scaled residual {res:.3g})",
             residual=res,
         )
     out = _from_state(loop, x, u, "find_operating_point")

@@ -31,7 +31,14 @@ from .linear import BREAKS, close, linearize, select, torn_loop
 from .margins import Margins, Rejection, bandwidth, damping, loop_margins, rejection
 from .operating import OperatingPoint, operating_point
 
-__all__ = ["Analyser", "LinearAnalysis", "analyse", "loop_transfer", "observer_error_dynamics"]
+__all__ = [
+    "Analyser",
+    "LinearAnalysis",
+    "analyse",
+    "loop_transfer",
+    "lqe_gain",
+    "observer_error_dynamics",
+]
 
 _SIGMA = ("00", "01", "02", "11", "12", "22")
 
@@ -96,6 +103,35 @@ def observer_error_dynamics(obs_kernel, op: OperatingPoint) -> tuple[np.ndarray,
     return A - np.outer(K, [1.0, 0.0, 0.0]), K
 
 
+def lqe_gain(res: LinearAnalysis) -> np.ndarray:
+    """Kalman gain from ``ct.lqe`` on the linearised extended plant, 1/s.
+
+    The wing's rows of the torn loop's linearisation (states theta,
+    theta_dot; the alpha column as the third, constant state) form the
+    extended plant of Eq. (extendedstate); ``ct.lqe(A, I, C, Q, R)`` with the
+    observer's Q and R must give the gain the EKF settles to
+    (:attr:`LinearAnalysis.observer_gain`, from its steady covariance).
+
+    Parameters
+    ----------
+    res : LinearAnalysis
+        An analysis (its ``torn`` linearisation and observer tuning).
+
+    Returns
+    -------
+    ndarray (3,)
+        Gains on theta, theta_dot and alpha.
+    """
+    lin = res.torn
+    iw = [lin.state_labels.index(s) for s in ("wing_theta", "wing_theta_dot")]
+    ia = lin.input_labels.index("alpha")
+    A = np.zeros((3, 3))
+    A[:2, :2] = lin.A[np.ix_(iw, iw)]
+    A[:2, 2] = lin.B[iw, ia]
+    L, _, _ = ct.lqe(A, np.eye(3), np.array([[1.0, 0.0, 0.0]]), res.Q, np.array([[res.R]]))
+    return np.asarray(L, dtype=float).ravel()
+
+
 def _sort(p: np.ndarray) -> np.ndarray:
     p = np.asarray(p, dtype=complex)
     return p[np.lexsort((p.imag, p.real))]
@@ -144,6 +180,8 @@ class LinearAnalysis:
         closed loop's covariance block), rad/s.
     observer_gain : ndarray (3,)
         Steady Kalman gain K, 1/s.
+    Q, R : ndarray (3, 3), float
+        The observer's tuning.
     """
 
     op: OperatingPoint
@@ -166,6 +204,8 @@ class LinearAnalysis:
     observer_poles: np.ndarray = field(repr=False)
     covariance_poles: np.ndarray = field(repr=False)
     observer_gain: np.ndarray = field(repr=False)
+    Q: np.ndarray = field(repr=False)
+    R: float = field(repr=False)
 
     @property
     def slowest_pole(self) -> complex:
@@ -322,6 +362,8 @@ class Analyser:
             observer_poles=_sort(np.linalg.eigvals(A_err)),
             covariance_poles=_sort(np.linalg.eigvals(cl.A[np.ix_(sig, sig)])),
             observer_gain=K,
+            Q=self.observer_kernel.Q,
+            R=self.observer_kernel.R,
         )
 
 
@@ -349,6 +391,6 @@ def analyse(
     >>> import wingctl
     >>> res = wingctl.analyse(0.2, 0.0)
     >>> round(res.margins_P.crossover, 2), round(res.bandwidth_P_cmd_theta, 3)
-    (3.15, 0.917)
+    (3.15, 0.944)
     """
     return Analyser(params).analyse(F_ref, alpha)

@@ -73,3 +73,11 @@ def test_damping():
 def test_loop_margins_rejects_mimo():
     with pytest.raises(ValueError, match="SISO"):
         loop_margins(ct.ss(np.eye(2) * -1, np.eye(2), np.eye(2), np.zeros((2, 2))))
+
+
+def test_frequency_response_with_a_repeated_pole():
+    # 1/(s+1)^2 in companion form: A is a Jordan block, so the modal form is
+    # ill-conditioned and the solve fallback is used
+    sys = ct.ss(ct.tf([1.0], [1.0, 2.0, 1.0]))
+    w = np.logspace(-2, 2, 40)
+    np.testing.assert_allclose(frequency_response(sys, w), 1 / (1j * w + 1) ** 2, rtol=1e-10)

@@ -6,21 +6,20 @@
   ``ct.linearize(..., copy_names=True)`` (central differences), and the
   linear systems obtained by closing some of the breaks again;
 - :mod:`.margins`: margins (``ct.stability_margins``), stable gain
-  intervals, bandwidths, disturbance rejection, damping;
+  intervals, disturbance rejection, damping;
+- :mod:`.frequency`: vectorised frequency responses and bandwidths;
 - :mod:`.point`: everything at one operating point (:class:`Analyser`,
   :func:`analyse`);
 - :mod:`.envelope`: the sweep over angle of attack and lift reference.
 """
 
 from .envelope import DEFAULT_LIFT_REFS, Envelope, envelope, format_envelope
+from .frequency import bandwidth, dc_gain, frequency_response
 from .linear import BREAKS, close, linearize, select, torn_loop
 from .margins import (
     Margins,
     Rejection,
-    bandwidth,
     damping,
-    dc_gain,
-    frequency_response,
     loop_margins,
     minimal_tf,
     rejection,

@@ -27,8 +27,9 @@ import numpy as np
 from ..blocks._common import resolve
 from ..loops import closed_loop
 from ..params import WingParams
+from .frequency import bandwidth
 from .linear import BREAKS, close, linearize, select, torn_loop
-from .margins import Margins, Rejection, bandwidth, damping, loop_margins, rejection
+from .margins import Margins, Rejection, damping, loop_margins, rejection
 from .operating import OperatingPoint, operating_point
 
 __all__ = [

@@ -9,7 +9,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from ..analysis.envelope import Envelope
-from ..analysis.margins import frequency_response
+from ..analysis.frequency import frequency_response
 from ..analysis.point import LinearAnalysis
 from ._style import CONTROLLED, ESTIMATE, TRUE, UNCONTROLLED, figure
 

@@ -113,9 +113,10 @@ def test_wing_rows_equal_the_analytic_partials(point, params):
     j = {s: lin.state_labels.index(s) for s in ("actuator_P", "wing_theta", "wing_theta_dot")}
     assert lin.A[i, j["wing_theta"]] == pytest.approx(a_th, rel=1e-8)
     assert lin.A[i, j["wing_theta_dot"]] == pytest.approx(a_thd, rel=1e-8)
-    # a 1e-6 Pa step moves theta'' by only 2e-8 rad/s^2, against rounding of ~1e-13
-    # in terms of 1e3 rad/s^2: 1e-5 relative is the floor of ct.linearize's absolute step
-    assert lin.A[i, j["actuator_P"]] == pytest.approx(a_P, rel=1e-5)
+    # a 1e-6 Pa step moves theta'' by only 2e-9..2e-8 rad/s^2, against rounding of
+    # ~1e-13 in terms of 1e3 rad/s^2: 1e-13 / 2e-6 = 5e-8 rad/(s^2 Pa) is the floor of
+    # ct.linearize's absolute step (1e-7 allowed; the partial is 2e-3..3e-2)
+    assert lin.A[i, j["actuator_P"]] == pytest.approx(a_P, rel=1e-5, abs=1e-7)
     assert lin.B[i, lin.input_labels.index("alpha")] == pytest.approx(a_al, rel=1e-7)
 
 

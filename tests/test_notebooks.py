@@ -14,7 +14,12 @@ NOTEBOOKS = sorted((ROOT / "notebooks").glob("[0-9][0-9]_*.py"))
 
 def test_the_design_story_is_complete():
     names = [nb.stem for nb in NOTEBOOKS]
-    assert names[:3] == ["01_wing_model", "02_disturbance_observer", "03_gust_rejection"]
+    assert names == [
+        "01_wing_model",
+        "02_disturbance_observer",
+        "03_gust_rejection",
+        "04_linear_analysis",
+    ]
 
 
 @pytest.mark.parametrize("notebook", NOTEBOOKS, ids=lambda p: p.stem)

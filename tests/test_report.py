@@ -25,6 +25,10 @@ SECTIONS = [
     "Steady lift error over alpha",
     "Gusts",
     "Sensitivity to the gust",
+    "Linear analysis",
+    "Margins and bandwidths",
+    "Poles and separation",
+    "Envelope",
     "Appendix: paper notes",
 ]
 
@@ -58,6 +62,8 @@ def test_report_has_every_section_and_the_key_numbers(paper_report):
     assert f"{run.metrics['rmse_controlled']:.4f}" in text  # 0.0734
     assert f"{run.metrics['rmse_uncontrolled']:.4f}" in text  # 0.1103
     assert "N3. Eq. (actuatingstiffness)" in text  # the notes appendix
+    pm = wingctl.analysis.analyse(0.2, 0.0).margins_P.phase_margin_deg
+    assert f"phase margin at the pressure command {pm:.1f}" in text
 
 
 def test_fonts_are_embedded(paper_report):
@@ -85,6 +91,10 @@ def test_a_users_wing_gets_its_own_report(paper_report, example_report):
     assert P_stiff in b and P_stiff not in a  # its own trim pressure
     _, hi = wingctl.full_rejection_range(0.2, stiff)
     assert f"{math.degrees(hi):.2f}" in b  # its own rejection range
+    pm_a = wingctl.analysis.analyse(0.2, 0.0, params=wingctl.WingParams()).margins_P
+    pm_b = wingctl.analysis.analyse(0.2, 0.0, params=stiff).margins_P
+    assert f"{pm_b.phase_margin_deg:.1f}" != f"{pm_a.phase_margin_deg:.1f}"  # its own margins
+    assert f"phase margin at the pressure command {pm_b.phase_margin_deg:.1f}" in b
 
 
 def test_config_write_refuses_to_overwrite(tmp_path, capsys):

@@ -124,7 +124,54 @@ pressure command sits at a limit for #data.gusts.saturation_time s.
 == Sensitivity to the gust
 #fig("sensitivity", [Lift RMSE with and without control, and their ratio, over gust amplitude and duration.])
 
-#include "analysis.typ"
+= Linear analysis
+The loop is linearised at the trim for #data.F_ref N and alpha = 0. The loop transfer
+function is broken at the pressure command and includes the observer, lift-inversion and
+controller path.
+
+== Margins and bandwidths
+#let la = data.analysis
+#small(table(columns: (1fr, auto, auto), align: (left, right, left),
+  [quantity], [value], [unit],
+  [phase margin at the pressure command], [#la.pm], [deg],
+  [gain crossover], [#la.wc], [rad/s],
+  [gain margin], [#la.gm], [dB],
+  [phase crossover], [#la.wg], [rad/s],
+  [stability margin (smallest distance to -1)], [#la.sm], [],
+  [bandwidth P_cmd to theta (actuated wing)], [#la.bw_P], [rad/s],
+  [bandwidth theta_ref to theta (curvature loop)], [#la.bw_ref], [rad/s],
+  [gust rejection: -3 dB of the error ratio], [#la.rej_bw], [rad/s],
+  [gust rejection stops helping above], [#la.rej_limit], [rad/s],
+  [peak amplification of faster gusts], [#la.rej_peak], [],
+  [phase margin at the e-skin measurement], [#la.pm_eskin], [deg],
+  [lowest e-skin gain that keeps the loop stable], [#la.gain_lower_eskin], [],
+))
+The loop broken at the pressure command has comfortable margins. The PI zero cancels the
+actuator pole (Kp/Ki = tau_p). Broken at the e-skin measurement, which the observer and
+the controller both read, the loop is fragile: a sensor gain below #la.gain_lower_eskin
+destabilises it. The observer inverts the small sensitivity of the curvature to alpha, so
+a calibration error of the e-skin is amplified into the estimate.
+#fig("bode", [Bode plot of the loop broken at the pressure command and at the curvature measurement, with margins.])
+
+== Poles and separation
+Closed-loop poles with alpha known (the controller's loop): #la.known_alpha_poles rad/s.
+The observer's error poles (A - KC at the steady covariance): #la.observer_poles rad/s.
+With the observer in the loop, the closed-loop poles are these two sets together with the
+covariance modes (sums of pairs of observer poles): the separation principle holds for
+the linearisation.
+
+== Envelope
+#la.n_points operating points across the full-rejection alpha range of each lift
+reference. The largest real part of any closed-loop pole is #la.max_pole_real rad/s. At
+the pressure command the phase margin is at least #la.pm_min deg and the gain margin at
+least #la.gm_min dB.
+#small(table(columns: 8, align: right,
+  [F_ref (N)], [alpha (deg)], [PM (deg)], [GM (dB)], [crossover (rad/s)], [PM e-skin (deg)],
+  [rejection limit (rad/s)], [slowest pole (rad/s)],
+  ..la.envelope.map(r => (r.F_ref, r.alpha, r.pm, r.gm, r.wc, r.pm_eskin, r.rej, r.slow)).flatten()
+))
+#fig("envelope_poles", [Closed-loop poles over the envelope.])
+#fig("envelope_maps", [Margins and the rejection limit over the envelope.])
 
 = Appendix: paper notes
 #set text(size: 9pt)

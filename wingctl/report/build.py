@@ -60,7 +60,6 @@ def build_report(
     png: str | Path | None = None,
     png_ppi: float = 60.0,
     sensitivity: dict | None = None,
-    extra_sections: str = "",
 ) -> Path:
     """Write the PDF design report of one wing.
 
@@ -76,9 +75,6 @@ def build_report(
         Resolution of that PNG.
     sensitivity : dict, optional
         A precomputed gust-sensitivity table (see :func:`wingctl.scenarios.gust_sensitivity`).
-    extra_sections : str
-        typst markup inserted before the appendix (the linear-analysis section
-        when available).
 
     Returns
     -------
@@ -101,7 +97,6 @@ def build_report(
         for name, fig in figures.items():
             _save_svg(fig, build / f"{name}.svg")
         (build / "notes.typ").write_text(_notes_markup(), encoding="utf-8")
-        (build / "analysis.typ").write_text(extra_sections, encoding="utf-8")
         pdf = typst.compile(str(build / "report.typ"), root=str(build), ignore_system_fonts=True)
         if png is not None:
             pages = typst.compile(

@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 
 from .. import plots, scenarios
+from ..analysis import Analyser, envelope
 from ..gusts import PAPER_GUSTS
 from ..metrics import reference_chord
 from ..params import WingParams
@@ -155,6 +156,70 @@ def _model(p: WingParams) -> dict[str, Any]:
     }
 
 
+def _analysis(p: WingParams) -> tuple[dict[str, Any], dict[str, Any]]:
+    an = Analyser(p)
+    res = an.analyse(p.F_ref, 0.0)
+    s = res.summary()
+    env = envelope(p, analyser=an)
+    rows = []
+    for i, F in enumerate(env.lift_refs):
+
+        def rng(key, fmt, i=i):
+            v = env.grid(key)[i]
+            return f"{fmt.format(np.min(v))} to {fmt.format(np.max(v))}"
+
+        a = np.degrees(env.alphas[i])
+        rows.append(
+            {
+                "F_ref": f"{F:g}",
+                "alpha": f"{a.min():+.1f} to {a.max():+.1f}",
+                "pm": rng("phase_margin_deg", "{:.1f}"),
+                "gm": rng("gain_margin_db", "{:.1f}"),
+                "wc": rng("crossover", "{:.2f}"),
+                "pm_eskin": rng("theta_meas_phase_margin_deg", "{:.1f}"),
+                "rej": rng("rejection_limit", "{:.2f}"),
+                "slow": rng("slowest_pole_real", "{:.2f}"),
+            }
+        )
+    max_re = max(float(np.max(pl.real)) for pl in env.poles)
+    mT = res.margins_theta
+
+    def poles(key):
+        return ", ".join(
+            _g(complex(*z).real, 4) + (f" ± {abs(z[1]):.3g}j" if abs(z[1]) > 1e-9 else "")
+            for z in s[key]
+            if z[1] >= -1e-9
+        )
+
+    data = {
+        "pm": f"{res.margins_P.phase_margin_deg:.1f}",
+        "wc": f"{res.margins_P.crossover:.3f}",
+        "gm": f"{res.margins_P.gain_margin_db:.1f}",
+        "wg": f"{res.margins_P.gain_margin_freq:.2f}",
+        "sm": f"{res.margins_P.stability_margin:.3f}",
+        "bw_P": f"{res.bandwidth_P_cmd_theta:.3f}",
+        "bw_ref": f"{res.bandwidth_theta_ref_theta:.3f}",
+        "rej_bw": f"{res.rejection.bandwidth:.2f}",
+        "rej_limit": f"{res.rejection.limit:.2f}",
+        "rej_peak": f"{res.rejection.peak:.2f}",
+        "pm_eskin": f"{mT.phase_margin_deg:.1f}",
+        "gain_lower_eskin": f"{mT.gain_lower:.3f}",
+        "known_alpha_poles": poles("known_alpha_poles"),
+        "observer_poles": poles("observer_poles"),
+        "n_points": str(len(env.rows)),
+        "max_pole_real": _g(max_re, 3),
+        "envelope": rows,
+        "pm_min": f"{np.min(env.grid('phase_margin_deg')):.1f}",
+        "gm_min": f"{np.min(env.grid('gain_margin_db')):.1f}",
+    }
+    figures = {
+        "bode": plots.plot_bode_margins(res),
+        "envelope_poles": plots.plot_envelope_poles(env),
+        "envelope_maps": plots.plot_envelope_maps(env),
+    }
+    return data, figures
+
+
 def collect(
     params: WingParams | None = None, *, sensitivity: dict | None = None
 ) -> tuple[dict[str, Any], dict[str, Any]]:
@@ -247,7 +312,9 @@ def collect(
             "count": str(len(gu.info["family"].signs)),
         },
     }
+    data["analysis"], analysis_figures = _analysis(p)
     figures = {
+        **analysis_figures,
         "table_i": plots.plot_table_i(p),
         "observer": plots.plot_observer_test(obs),
         "steps": plots.plot_steps(st),

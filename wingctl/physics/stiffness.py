@@ -26,6 +26,12 @@ __all__ = [
 ]
 
 
+#: The 4-point Gauss-Legendre rule on [0, 1] as (node, weight) pairs (a constant).
+_GL4 = tuple(
+    (0.5 * (x + 1.0), 0.5 * w) for x, w in zip(*np.polynomial.legendre.leggauss(4), strict=True)
+)
+
+
 def tail_stiffness(params: WingParams) -> float:
     """Stiffness k of the silicone tail, N m/rad (Eq. wingstiffness).
 
@@ -35,10 +41,11 @@ def tail_stiffness(params: WingParams) -> float:
     0.0834 N m/rad, whereas the printed cube of the mean thickness gives
     0.0522 (docs/paper-notes.md).
     """
-    # (2 h(s))^3 is a degree-6 polynomial: a 4-point Gauss-Legendre rule is exact.
-    x, wq = np.polynomial.legendre.leggauss(4)
-    s = 0.5 * (x + 1.0)
-    mean_cube = 0.5 * float(np.sum(wq * (2.0 * np.polyval(params.h_poly, s)) ** 3))
+    # (2 h(s))^3 is a degree-6 polynomial: the 4-point Gauss-Legendre rule is exact.
+    h2, h1, h0 = params.h_poly
+    mean_cube = 0.0
+    for s, wq in _GL4:
+        mean_cube += wq * (2.0 * ((h2 * s + h1) * s + h0)) ** 3
     second_moment = params.w * mean_cube / 12.0 - params.n_tubes * math.pi * params.r**4 / 4.0
     return params.E_w * second_moment / params.L_T
 

@@ -17,6 +17,7 @@ EXPECTED_WIRING = {  # block input <- block output, as drawn in the paper's Fig.
     ("reference", "alpha_hat"): ("observer", "alpha_hat"),
     ("controller", "theta_ref"): ("reference", "theta_ref"),
     ("controller", "theta_meas"): ("eskin", "theta_meas"),
+    ("controller", "theta_hat"): ("observer", "theta_hat"),  # dropout fallback (issue 7)
 }
 
 

@@ -5,6 +5,12 @@ built-in exception a caller would expect (``ValueError`` for bad input,
 ``RuntimeError`` for a failed computation), so generic handlers keep working.
 Messages name the quantity, the value and the valid range (or, for
 failures, what the solver said and where it stopped).
+
+Results that are correct but need the user's attention (a reference the
+wing cannot reach, so the pressure saturates; a covariance that had to be
+guarded) are reported as warnings derived from :class:`WingctlWarning`
+(a ``UserWarning``).  Silence one kind with, e.g.,
+``warnings.simplefilter("ignore", wingctl.SaturationWarning)``.
 """
 
 from __future__ import annotations
@@ -12,11 +18,14 @@ from __future__ import annotations
 __all__ = [
     "BlockParamsError",
     "CSVFormatError",
+    "CovarianceWarning",
     "OperatingPointError",
     "ParameterError",
+    "SaturationWarning",
     "SimulationError",
     "UnreachableLiftError",
     "WingctlError",
+    "WingctlWarning",
 ]
 
 
@@ -60,3 +69,25 @@ class OperatingPointError(WingctlError, RuntimeError):
     def __init__(self, message: str, residual: float | None = None) -> None:
         super().__init__(message)
         self.residual = residual
+
+
+class WingctlWarning(UserWarning):
+    """Base class of every warning wingctl issues on purpose."""
+
+
+class SaturationWarning(WingctlWarning):
+    """A simulated lift reference the wing could not reach, so the pressure command saturated.
+
+    Issued by :func:`wingctl.simulate` after a run of a loop with a lift
+    reference (``F_ref``) and a pressure command (``P_cmd``); the details are
+    in ``response.saturation`` (:class:`wingctl.checks.SaturationReport`).
+    """
+
+
+class CovarianceWarning(WingctlWarning):
+    """The observer's covariance needed a guard, or lost positive definiteness in a run.
+
+    Issued when process noise Q below the floor is raised to it
+    (:func:`wingctl.observer`), and by :func:`wingctl.simulate` if the
+    covariance of a run is not positive definite at some time.
+    """

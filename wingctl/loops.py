@@ -310,7 +310,7 @@ def closed_loop(
     if overrides:
         p = p.replace(**overrides)
     obs = observer(p, Q, R, P0)
-    ctrl = pi_controller(p)
+    ctrl = pi_controller(p, dropout_fallback=True)
     sys = interconnect(
         [actuator(p), wing(p), eskin(p), obs, lift_inversion(p), ctrl],
         inputs=["F_ref", "alpha", "theta_noise"],

@@ -1,11 +1,27 @@
-"""The curvature PI controller with pressure saturation and anti-windup (Sec. III-B)."""
+"""The curvature PI controller with pressure saturation and anti-windup (Sec. III-B).
+
+E-skin dropouts: a dropped sample is a NaN ``theta_meas``.  Fed to a PI law
+it would make the command NaN.  With ``dropout_fallback=True`` (what
+:func:`wingctl.closed_loop` builds) the controller has a third input,
+``theta_hat``, the observer's curvature estimate, and uses it in place of
+the measurement for as long as the measurement is NaN.  During a gap the
+observer predicts the curvature from the pressure it knows and its last
+alpha_hat, so the loop keeps acting on a model-based curvature instead of
+freezing; when the measurement returns the PI switches back (the jump in
+the command is kp times the estimation error plus noise, a few hundred Pa).
+Holding the command instead would need a memory state and leaves the
+integrator acting on a stale error; zeroing the error drops the
+proportional action abruptly (docs/paper-notes.md, N18).
+"""
 
 from __future__ import annotations
 
 import math
+import numbers
 
 import control as ct
 
+from ..errors import ParameterError
 from ..params import WingParams
 from ._common import Kernel, make_block, resolve
 
@@ -21,6 +37,10 @@ class PIKernel(Kernel):
         P_cmd  = clip(v, P_min, P_max)
         P_i'   = ki e + kt (P_cmd - v)
 
+    ``u = [theta_ref, theta_meas]``, or ``[theta_ref, theta_meas, theta_hat]``
+    with ``fallback``: then a NaN ``theta_meas`` (a dropout) is replaced by
+    ``theta_hat`` in ``e``.
+
     While the command is inside the limits the second term is zero (plain
     PI).  At a limit it bleeds the integrator back at rate kt (1/s) so it
     tracks the limit instead of winding up.  This back-calculation scheme is
@@ -33,9 +53,19 @@ class PIKernel(Kernel):
     nstates = 1
     feedthrough = True
 
-    def __init__(self, kp: float, ki: float, kt: float, P_min: float, P_max: float) -> None:
+    def __init__(
+        self, kp: float, ki: float, kt: float, P_min: float, P_max: float, fallback: bool = False
+    ) -> None:
         self.kp, self.ki, self.kt = kp, ki, kt
         self.P_min, self.P_max = P_min, P_max
+        self.fallback = fallback
+
+    def feedback(self, u) -> float:
+        """The curvature fed back, rad: ``theta_meas``, or ``theta_hat`` while it is NaN."""
+        y = u[1]
+        if y != y and self.fallback:
+            return u[2]
+        return y
 
     def command(self, P_i: float, theta_ref: float, theta_meas: float) -> tuple[float, float]:
         """(P_cmd, unsaturated v), Pa."""
@@ -43,12 +73,13 @@ class PIKernel(Kernel):
         return min(max(v, self.P_min), self.P_max), v
 
     def f(self, x, u):
-        """[dP_i/dt] in Pa/s, for x = [P_i], u = [theta_ref, theta_meas]."""
-        P_cmd, v = self.command(x[0], u[0], u[1])
-        return [self.ki * (u[0] - u[1]) + self.kt * (P_cmd - v)]
+        """[dP_i/dt] in Pa/s, for x = [P_i], u = [theta_ref, theta_meas(, theta_hat)]."""
+        y = self.feedback(u)
+        P_cmd, v = self.command(x[0], u[0], y)
+        return [self.ki * (u[0] - y) + self.kt * (P_cmd - v)]
 
     def g(self, x, u):
-        return [self.command(x[0], u[0], u[1])[0]]
+        return [self.command(x[0], u[0], self.feedback(u))[0]]
 
     def steady_integral(self, P_cmd: float, theta_ref: float, theta_meas: float) -> float:
         """The integral state that is at rest with these signals and this command, Pa.
@@ -70,6 +101,7 @@ def pi_controller(
     P_max: float | None = None,
     kt: float | None = None,
     name: str = "controller",
+    dropout_fallback: bool = False,
 ) -> ct.NonlinearIOSystem:
     """PI controller steering the measured curvature to the reference by commanding pressure.
 
@@ -87,13 +119,25 @@ def pi_controller(
         Anti-windup tracking gain, 1/s, >= 0 (0 disables anti-windup).
     name : str
         System name.
+    dropout_fallback : bool
+        Add a third input ``theta_hat`` (rad, the observer's estimate) used in
+        place of ``theta_meas`` while the measurement is NaN (an e-skin
+        dropout).  :func:`wingctl.closed_loop` builds the controller this way.
 
     Returns
     -------
     control.NonlinearIOSystem
-        Inputs ``theta_ref`` (rad), ``theta_meas`` (rad); state ``P_i`` (Pa,
-        the integral action); output ``P_cmd`` (Pa).  See :class:`PIKernel`
-        for the saturation and back-calculation scheme.
+        Inputs ``theta_ref`` (rad), ``theta_meas`` (rad) and, with
+        ``dropout_fallback``, ``theta_hat`` (rad); state ``P_i`` (Pa, the
+        integral action); output ``P_cmd`` (Pa), always within
+        ``[P_min, P_max]``.  See :class:`PIKernel` for the saturation and
+        back-calculation scheme.
+
+    Raises
+    ------
+    ParameterError
+        A gain that is not a finite number >= 0, a limit that is not finite,
+        or ``P_min >= P_max``.
 
     Notes
     -----
@@ -113,15 +157,19 @@ def pi_controller(
     kt = p.kt if kt is None else kt
     P_min = p.P_min if P_min is None else P_min
     P_max = p.P_max if P_max is None else P_max
+    units = {"kp": "Pa/rad", "ki": "Pa/(rad s)", "kt": "1/s"}
     for label, v in (("kp", kp), ("ki", ki), ("kt", kt)):
-        if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v) or v < 0:
-            raise ValueError(f"{label} = {v!r} must be a finite number >= 0")
+        if isinstance(v, bool) or not isinstance(v, numbers.Real) or not math.isfinite(v) or v < 0:
+            raise ParameterError(
+                f"{label} = {v!r} {units[label]} must be a finite number in [0, inf)"
+            )
     for label, v in (("P_min", P_min), ("P_max", P_max)):
-        if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
-            raise ValueError(f"{label} = {v!r} Pa must be a finite number")
+        if isinstance(v, bool) or not isinstance(v, numbers.Real) or not math.isfinite(v):
+            raise ParameterError(f"{label} = {v!r} Pa must be a finite number")
     if not P_min < P_max:
-        raise ValueError(f"P_min = {P_min!r} Pa must be below P_max = {P_max!r} Pa")
-    kernel = PIKernel(float(kp), float(ki), float(kt), float(P_min), float(P_max))
-    return make_block(
-        kernel, inputs=["theta_ref", "theta_meas"], states=["P_i"], outputs=["P_cmd"], name=name
+        raise ParameterError(f"P_min = {P_min!r} Pa must be below P_max = {P_max!r} Pa")
+    kernel = PIKernel(
+        float(kp), float(ki), float(kt), float(P_min), float(P_max), bool(dropout_fallback)
     )
+    inputs = ["theta_ref", "theta_meas"] + (["theta_hat"] if dropout_fallback else [])
+    return make_block(kernel, inputs=inputs, states=["P_i"], outputs=["P_cmd"], name=name)

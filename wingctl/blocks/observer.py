@@ -14,25 +14,42 @@ ordered Sigma_00, Sigma_01, Sigma_02, Sigma_11, Sigma_12, Sigma_22.
 
 A NaN measurement (a dropped e-skin sample) switches the correction off:
 the estimate and covariance are predicted only, so no NaN reaches them.
+During a dropout alpha_hat is therefore frozen (its model is alpha' = 0)
+and Sigma grows (Sigma_22 at rate Q_22); the first measurement after the
+gap is weighted by the grown covariance, so the estimate re-converges fast.
+
+Covariance health: the six states make Sigma symmetric by construction.
+The Riccati flow keeps it positive definite in exact arithmetic (on the
+boundary, u^T Sigma' u = u^T Q u >= 0 for a null vector u).  Numerically,
+the solver's absolute error can push a near-zero eigenvalue below zero when
+Q is singular; the filter therefore integrates Q with its eigenvalues
+floored at :data:`Q_FLOOR` (a warning says so when that changes Q), and
+:func:`wingctl.simulate` checks the smallest eigenvalue of Sigma along
+every run (``CovarianceWarning`` if it is not positive).
 """
 
 from __future__ import annotations
 
 import math
+import numbers
+import warnings
 
 import control as ct
 import numpy as np
 import scipy.linalg
 
+from ..errors import CovarianceWarning, ParameterError
 from ..params import WingParams
 from ..physics.dynamics import WingModel
 from ._common import Kernel, make_block, resolve
 
 __all__ = [
     "DEFAULT_P0",
+    "Q_FLOOR",
     "EKFKernel",
     "covariance_from_states",
     "covariance_to_states",
+    "floor_process_noise",
     "observer",
     "steady_covariance",
 ]
@@ -42,6 +59,18 @@ __all__ = [
 #: 0.5 rad (about 29 deg): a wing at rest in an unknown flow.  The paper
 #: gives none.
 DEFAULT_P0 = np.diag([0.02**2, 0.5**2, 0.5**2])
+
+#: Smallest eigenvalue of the process noise Q the filter integrates (units of
+#: Q).  The Riccati flow keeps Sigma positive definite in exact arithmetic, but
+#: with a singular Q (e.g. diag(0, 0, q), or Q = 0) the steady Sigma is
+#: singular and the solver's absolute error on the covariance states (1e-12:
+#: ``wingctl.simulate``'s rtol 1e-6 times the covariance scale 1e-6) makes it
+#: indefinite (measured: eigenvalues down to -1.2e-12 in the observer test
+#: with Q = 0).  With every eigenvalue of Q at least q_floor, the smallest
+#: steady eigenvalue of Sigma is about q_floor / (2 |fast pole of A|):
+#: 8.2e-10 for the paper's wing (pole -610 rad/s), 800 times that tolerance.
+#: The paper's Q (smallest eigenvalue 1e-2) is not changed.
+Q_FLOOR = 1e-6
 
 _IU = (np.array([0, 0, 0, 1, 1, 2]), np.array([0, 1, 2, 1, 2, 2]))
 STATE_NAMES = [
@@ -72,33 +101,97 @@ def covariance_from_states(s: np.ndarray) -> np.ndarray:
     return out
 
 
-def _check_covariances(Q, R, P0) -> tuple[np.ndarray, float, np.ndarray]:
-    Q = np.asarray(Q, dtype=float)
-    if Q.shape == (3,):
-        Q = np.diag(Q)
-    if Q.shape != (3, 3) or not np.all(np.isfinite(Q)):
-        raise ValueError(f"Q must be a finite 3x3 matrix (or its diagonal), got shape {Q.shape}")
-    if not np.allclose(Q, Q.T, rtol=0, atol=1e-12 * max(1.0, np.abs(Q).max())):
-        raise ValueError("Q must be symmetric; got an asymmetric matrix")
-    if np.linalg.eigvalsh(Q).min() < -1e-12 * max(1.0, np.abs(Q).max()):
-        raise ValueError(
-            f"Q must be positive semi-definite; its smallest eigenvalue is "
-            f"{np.linalg.eigvalsh(Q).min():.3g}"
+def _square(name: str, value, unit: str) -> np.ndarray:
+    """A finite 3x3 matrix (or its diagonal) as float array; ParameterError otherwise."""
+    try:
+        M = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ParameterError(
+            f"{name} must be a 3x3 matrix (or its 3 diagonal entries) in {unit}, got {value!r}"
+        ) from None
+    if M.shape == (3,):
+        M = np.diag(M)
+    if M.shape != (3, 3):
+        raise ParameterError(
+            f"{name} must be a 3x3 matrix (or its 3 diagonal entries) in {unit}, "
+            f"got shape {M.shape}"
         )
+    if not np.all(np.isfinite(M)):
+        raise ParameterError(f"{name} must be finite, got {M.tolist()!r} {unit}")
+    scale = max(1.0, float(np.abs(M).max()))
+    if not np.allclose(M, M.T, rtol=0, atol=1e-12 * scale):
+        i, j = np.unravel_index(int(np.argmax(np.abs(M - M.T))), M.shape)
+        raise ParameterError(
+            f"{name} must be symmetric; {name}[{i},{j}] = {float(M[i, j])!r} but "
+            f"{name}[{j},{i}] = {float(M[j, i])!r}"
+        )
+    return 0.5 * (M + M.T)
+
+
+def _check_covariances(Q, R, P0) -> tuple[np.ndarray, float, np.ndarray]:
+    """Validated (Q, R, P0): Q symmetric PSD, R > 0, P0 symmetric PD (ParameterError)."""
+    Q = _square("Q", Q, "(rad^2/s, rad^2/s^3, rad^2/s)")
+    q_min = float(np.linalg.eigvalsh(Q).min())
+    if q_min < -1e-12 * max(1.0, float(np.abs(Q).max())):
+        raise ParameterError(
+            f"Q must be positive semi-definite (eigenvalues >= 0); its smallest "
+            f"eigenvalue is {q_min:.3g}"
+        )
+    if isinstance(R, bool) or not isinstance(R, numbers.Real):
+        raise ParameterError(f"R must be a real number (rad^2 s), got {R!r}")
     R = float(R)
     if not (math.isfinite(R) and R > 0.0):
-        raise ValueError(f"R = {R!r} rad^2 s must be finite and > 0")
-    P0 = np.asarray(P0, dtype=float)
-    if P0.shape == (3,):
-        P0 = np.diag(P0)
-    if P0.shape != (3, 3) or not np.all(np.isfinite(P0)) or not np.allclose(P0, P0.T):
-        raise ValueError("P0 must be a finite symmetric 3x3 matrix (or its diagonal)")
-    if np.linalg.eigvalsh(P0).min() <= 0.0:
-        raise ValueError(
-            f"P0 must be positive definite; its smallest eigenvalue is "
-            f"{np.linalg.eigvalsh(P0).min():.3g}"
+        raise ParameterError(f"R = {R!r} rad^2 s is outside its valid range (0, inf)")
+    P0 = _square("P0", P0, "(rad^2, rad^2/s^2, rad^2)")
+    p_min = float(np.linalg.eigvalsh(P0).min())
+    if p_min <= 0.0:
+        raise ParameterError(
+            f"P0 must be positive definite (eigenvalues > 0); its smallest eigenvalue is "
+            f"{p_min:.3g}"
         )
-    return 0.5 * (Q + Q.T), R, 0.5 * (P0 + P0.T)
+    return Q, R, P0
+
+
+def floor_process_noise(Q: np.ndarray, q_floor: float = Q_FLOOR) -> np.ndarray:
+    """Q with every eigenvalue below ``q_floor`` raised to ``q_floor`` (symmetric).
+
+    Parameters
+    ----------
+    Q : ndarray (3, 3)
+        Symmetric positive semi-definite process-noise covariance.
+    q_floor : float
+        Smallest eigenvalue kept, in Q's units (>= 0; 0 returns Q unchanged).
+
+    Returns
+    -------
+    ndarray (3, 3)
+        Q itself when all its eigenvalues are >= ``q_floor``, else
+        ``V diag(max(lambda, q_floor)) V^T``.
+    """
+    lam, V = np.linalg.eigh(Q)
+    if lam.min() >= q_floor:
+        return Q
+    out = (V * np.maximum(lam, q_floor)) @ V.T
+    return 0.5 * (out + out.T)
+
+
+def _guarded_q(Q: np.ndarray, q_floor: float, warn: bool) -> np.ndarray:
+    if isinstance(q_floor, bool) or not isinstance(q_floor, numbers.Real):
+        raise ParameterError(f"q_floor must be a real number, got {q_floor!r}")
+    if not (math.isfinite(q_floor) and q_floor >= 0.0):
+        raise ParameterError(f"q_floor = {q_floor!r} is outside its valid range [0, inf)")
+    Qf = floor_process_noise(Q, q_floor)
+    if warn and Qf is not Q:
+        lam = np.linalg.eigvalsh(Q)
+        warnings.warn(
+            f"observer Q has eigenvalue(s) {[float(f'{v:.3g}') for v in lam[lam < q_floor]]} "
+            f"below q_floor = {q_floor:g}; they are raised to q_floor so that the covariance "
+            "stays positive definite under numerical integration (pass q_floor=0 to use Q "
+            "as given)",
+            CovarianceWarning,
+            stacklevel=3,
+        )
+    return Qf
 
 
 class EKFKernel(Kernel):
@@ -109,7 +202,8 @@ class EKFKernel(Kernel):
     model : WingModel
         The wing model the observer believes in.
     Q : ndarray (3, 3)
-        Process-noise covariance.
+        Process-noise covariance integrated (already floored by
+        :func:`observer`; ``Q_given`` keeps what the user passed).
     R : float
         Measurement-noise covariance, rad^2 s.
     """
@@ -120,6 +214,7 @@ class EKFKernel(Kernel):
     def __init__(self, model: WingModel, Q: np.ndarray, R: float) -> None:
         self.model = model
         self.Q = Q
+        self.Q_given = Q
         self.R = R
         self._q = tuple(float(v) for v in covariance_to_states(Q))
         self._inv_r = 1.0 / R
@@ -173,15 +268,23 @@ class EKFKernel(Kernel):
 
 
 def steady_covariance(
-    params: WingParams, theta: float, P: float, alpha: float, Q=None, R: float | None = None
+    params: WingParams,
+    theta: float,
+    P: float,
+    alpha: float,
+    Q=None,
+    R: float | None = None,
+    q_floor: float = Q_FLOOR,
 ) -> np.ndarray:
     """Steady-state EKF covariance at an equilibrium (the CARE solution), 3x3.
 
     Solves ``A S + S A^T + Q - S C^T C S / R = 0`` with A the extended model's
-    Jacobian at (theta, theta_dot = 0, alpha) and pressure P.
+    Jacobian at (theta, theta_dot = 0, alpha) and pressure P, and Q floored
+    as the observer floors it (:func:`floor_process_noise`).
     """
     p = resolve(params)
     Q, R, _ = _check_covariances(p.Q if Q is None else Q, p.R if R is None else R, DEFAULT_P0)
+    Q = _guarded_q(Q, q_floor, warn=False)
     kernel = EKFKernel(WingModel(p), Q, R)
     A = kernel.system_matrix(theta, 0.0, P, alpha)
     C = np.array([[1.0, 0.0, 0.0]])
@@ -195,6 +298,7 @@ def observer(
     R: float | None = None,
     P0=None,
     name: str = "observer",
+    q_floor: float = Q_FLOOR,
 ) -> ct.NonlinearIOSystem:
     """Extended Kalman filter estimating curvature, rate and angle of attack.
 
@@ -213,6 +317,11 @@ def observer(
         default :data:`DEFAULT_P0`.  Used by ``default_state``.
     name : str
         System name.
+    q_floor : float
+        Eigenvalues of Q below this are raised to it (:data:`Q_FLOOR`, 1e-6,
+        in Q's units; 0 disables the guard).  A ``CovarianceWarning`` says
+        when this changes Q; ``kernel.Q`` is the matrix integrated and
+        ``kernel.Q_given`` the one passed.
 
     Returns
     -------
@@ -223,8 +332,21 @@ def observer(
         Attributes: ``kernel`` (:class:`EKFKernel`), ``P0`` and
         ``default_state(theta_hat=0, theta_dot_hat=0, alpha_hat=0)``.
 
+    Raises
+    ------
+    ParameterError
+        Q not a finite symmetric positive semi-definite 3x3 matrix (or
+        diagonal), R not finite and > 0, P0 not symmetric positive definite,
+        q_floor < 0; the message names the matrix, the offending entry or
+        eigenvalue and the valid range.
+
     Notes
     -----
+    A NaN ``theta_meas`` (an e-skin dropout) makes the filter predict
+    without correcting: alpha_hat holds, Sigma grows, nothing NaN is
+    produced.  To choose R and Q_22 for an e-skin noise level, see
+    :mod:`wingctl.tuning`.
+
     At a steady state the alpha row of the Riccati equation reduces to
     Sigma_02^2 / R = Q_22, so the steady alpha gain is sqrt(Q_22 / R)
     (1000 1/s with the paper's tuning), whatever the wing.
@@ -240,7 +362,8 @@ def observer(
     Q, R, P0 = _check_covariances(
         p.Q if Q is None else Q, p.R if R is None else R, DEFAULT_P0 if P0 is None else P0
     )
-    kernel = EKFKernel(WingModel(p), Q, R)
+    kernel = EKFKernel(WingModel(p), _guarded_q(Q, q_floor, warn=True), R)
+    kernel.Q_given = Q
     sys = make_block(
         kernel,
         inputs=["theta_meas", "P"],

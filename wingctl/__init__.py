@@ -12,13 +12,20 @@ The public API follows the paper's block diagram:
 - :func:`simulate` - stiff-aware simulation with named inputs;
 - statics: :func:`trim`, :func:`equilibrium_theta`, :func:`lift_range`,
   :func:`full_rejection_range`;
-- fits: :func:`fit_lift_models`, :func:`load_table_i`.
+- fits: :func:`fit_lift_models`, :func:`load_table_i`;
+- robustness: :mod:`wingctl.checks` (what every run is checked for),
+  :mod:`wingctl.tuning` (R and Q_22 for an e-skin noise level),
+  :mod:`wingctl.noise` (noise and dropouts), and the warnings
+  :class:`SaturationWarning`, :class:`CovarianceWarning`.
 """
 
 from .blocks import actuator, eskin, lift_inversion, observer, pi_controller, wing
 from .errors import (
+    CovarianceWarning,
     OperatingPointError,
+    SaturationWarning,
     WingctlError,
+    WingctlWarning,
 )
 from .loops import closed_loop, constant_pressure_loop, observer_test_loop, open_loop
 from .params import PAPER, ParameterError, WingParams
@@ -37,14 +44,17 @@ __version__ = "0.1.0"
 
 __all__ = [
     "PAPER",
+    "CovarianceWarning",
     "LiftFit",
     "OperatingPointError",
     "ParameterError",
+    "SaturationWarning",
     "SimulationError",
     "TrimPoint",
     "UnreachableLiftError",
     "WingParams",
     "WingctlError",
+    "WingctlWarning",
     "__version__",
     "actuator",
     "closed_loop",

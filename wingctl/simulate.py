@@ -16,6 +16,7 @@ from typing import Any
 import control as ct
 import numpy as np
 
+from .checks import check_inputs, check_response, guarded_response
 from .errors import SimulationError
 
 __all__ = ["SimulationError", "simulate", "state_scales"]
@@ -114,7 +115,7 @@ def _input_array(system: ct.InputOutputSystem, t: np.ndarray, inputs: Any) -> np
         bad = np.flatnonzero(~np.isfinite(U[i]) & ~allowed)
         if bad.size:
             raise ValueError(
-                f"input {k!r} = {U[i, bad[0]]!r} is not finite at t = {t[bad[0]]:g} s"
+                f"input {k!r} = {float(U[i, bad[0]])!r} is not finite at t = {t[bad[0]]:g} s"
             )
     return U
 
@@ -214,9 +215,23 @@ def simulate(
     Raises
     ------
     SimulationError
-        If the solver fails, with its message and the time it reached.
+        If the solver fails, with its message and the time it reached, or an
+        output is non-finite where no sensor dropout explains it.
     ValueError
         For unknown/missing inputs, non-finite inputs or a bad initial state.
+    ParameterError
+        For a loop's alpha beyond pi/2 rad, a pressure command outside
+        [P_min, P_max] or dropouts a controller cannot handle
+        (:func:`wingctl.checks.check_inputs`).
+
+    Warns
+    -----
+    SaturationWarning
+        A lift reference the wing could not reach at the angle of attack
+        (``response.saturation`` has the details).
+    CovarianceWarning
+        An observer covariance that is not positive definite at some time
+        (``response.min_covariance_eigenvalue`` is the smallest eigenvalue).
 
     Examples
     --------
@@ -231,6 +246,7 @@ def simulate(
     if t.ndim != 1 or t.size < 2 or np.any(np.diff(t) <= 0.0) or not np.all(np.isfinite(t)):
         raise ValueError("t must be a 1-D array of at least two strictly increasing times")
     U = _input_array(system, t, inputs)
+    check_inputs(system, t, U)  # wingctl.checks: alpha, pressure range, dropouts
     x0 = _initial_state(system, initial_state, t, U)
     if not np.all(np.isfinite(x0)):
         raise ValueError(f"initial state is not finite: {x0}")
@@ -246,7 +262,7 @@ def simulate(
     if user_events is not None:
         events += list(user_events) if isinstance(user_events, list | tuple) else [user_events]
     kw["events"] = events
-    resp = ct.input_output_response(
+    resp = guarded_response(  # ct.input_output_response, see wingctl.checks
         system,
         t,
         U,
@@ -273,4 +289,5 @@ def simulate(
             t_stop,
             system.name,
         )
+    check_response(system, resp)  # wingctl.checks: NaN outputs, covariance, saturation
     return resp

@@ -51,6 +51,8 @@ def read_columns(
         raise CSVFormatError(f"{path}: file not found") from None
     except UnicodeDecodeError as exc:
         raise CSVFormatError(f"{path}: not a UTF-8 text file ({exc.reason})") from None
+    except OSError as exc:  # a directory, no permission, ...
+        raise CSVFormatError(f"{path}: cannot be read ({exc.strerror or exc})") from None
     rows = list(csv.reader(text.splitlines()))
     if not rows or not any(cell.strip() for cell in rows[0]):
         raise CSVFormatError(
@@ -59,8 +61,12 @@ def read_columns(
     header = [h.strip() for h in rows[0]]
     missing = [c for c in required if c not in header]
     if missing:
+        hint = ""
+        if len(header) == 1 and any(sep in header[0] for sep in ";\t "):
+            hint = " (columns must be separated by commas)"
         raise CSVFormatError(
-            f"{path}, line 1: missing column(s) {', '.join(missing)}; header is {','.join(header)}"
+            f"{path}, line 1: missing column(s) {', '.join(missing)}; header is "
+            f"{','.join(header)}{hint}"
         )
     known = set(required) | set(optional)
     extra = [h for h in header if h not in known]

@@ -1,14 +1,30 @@
-"""Parser, error handling and the command registry of ``wingctl``."""
+"""Parser, error handling and the command registry of ``wingctl``.
+
+Exit status and stderr, for every command:
+
+- 0: success.  Warnings (a lift reference the wing cannot reach, so the
+  pressure saturates; a guarded covariance) are printed as one line each,
+  ``wingctl: warning: ...``, and do not change the status.
+- 2: bad input (a usage error, a value out of range, an unreachable trim, a
+  malformed CSV or TOML file, a file that cannot be read or written, a
+  failed simulation): exactly one line, ``wingctl: error: ...``.
+- 1: an internal error (a bug): one line naming the exception; set the
+  environment variable ``WINGCTL_DEBUG=1`` to get the traceback instead.
+- 130: interrupted (Ctrl-C), one line.
+"""
 
 from __future__ import annotations
 
 import argparse
 import importlib
 import math
+import os
+import re
 import sys
+import warnings
 from collections.abc import Callable, Sequence
 
-from ..errors import WingctlError
+from ..errors import WingctlError, WingctlWarning
 from ..params import WingParams
 
 __all__ = ["COMMANDS", "Parser", "finite", "load_params", "main"]
@@ -21,8 +37,23 @@ class UsageError(Exception):
     """A command-line usage error (reported on one line, exit status 2)."""
 
 
+#: What a negative *number* looks like on the command line, so that ``--alpha -1e-3``
+#: or ``--alpha -inf`` is a value, not an unknown option (argparse's own pattern
+#: misses exponents and inf/nan).
+_NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-(inf|infinity|nan)$", re.I)
+
+
 class Parser(argparse.ArgumentParser):
-    """argparse with one-line errors (no usage dump) and exit status 2."""
+    """argparse with one-line errors (no usage dump) and exit status 2.
+
+    Options must be spelt out (no abbreviations: ``--lift`` is not silently
+    ``--lift-ref``), and negative numbers in any notation are values.
+    """
+
+    def __init__(self, *args, **kwargs) -> None:
+        kwargs.setdefault("allow_abbrev", False)
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = _NEGATIVE_NUMBER
 
     def error(self, message: str):  # type: ignore[override]
         raise UsageError(f"{self.prog}: {message}")
@@ -62,21 +93,54 @@ def build_parser() -> Parser:
     return parser
 
 
+def _one_line(text: str) -> str:
+    return " ".join(str(text).split())
+
+
+def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:
+    """warnings.showwarning for the command line: one line, no source echo."""
+    kind = "warning" if issubclass(category, WingctlWarning) else category.__name__
+    print(f"wingctl: {kind}: {_one_line(message)}", file=sys.stderr)
+
+
+def _os_message(exc: OSError) -> str:
+    if exc.filename is not None and exc.strerror:
+        return f"{exc.filename}: {exc.strerror}"
+    return str(exc)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the command line; returns the exit status."""
+    """Run the command line; returns the exit status (see the module notes)."""
     parser = build_parser()
-    try:
-        args = parser.parse_args(argv)
-        return int(args.func(args))
-    except UsageError as exc:
-        print(str(exc), file=sys.stderr)
-        return 2
-    except (WingctlError, ValueError, OSError) as exc:
-        # every wingctl error (bad parameter, unreachable reference, malformed file,
-        # solver failure ...) and bad values reported by numpy/scipy-level checks
-        msg = " ".join(str(exc).split())
-        print(f"wingctl: error: {msg}", file=sys.stderr)
-        return 2
+    with warnings.catch_warnings():
+        warnings.simplefilter("always", WingctlWarning)
+        warnings.showwarning = _show_warning
+        try:
+            args = parser.parse_args(argv)
+            return int(args.func(args))
+        except UsageError as exc:
+            print(_one_line(exc), file=sys.stderr)
+            return 2
+        except OSError as exc:
+            print(f"wingctl: error: {_one_line(_os_message(exc))}", file=sys.stderr)
+            return 2
+        except (WingctlError, ValueError) as exc:
+            # every wingctl error (bad parameter, unreachable reference, malformed file,
+            # solver failure ...) and bad values reported by numpy/scipy-level checks
+            print(f"wingctl: error: {_one_line(exc)}", file=sys.stderr)
+            return 2
+        except KeyboardInterrupt:
+            print("wingctl: interrupted", file=sys.stderr)
+            return 130
+        except Exception as exc:
+            if os.environ.get("WINGCTL_DEBUG"):
+                raise
+            print(
+                f"wingctl: internal error: {type(exc).__name__}: {_one_line(exc)} "
+                "(a bug; please report it; WINGCTL_DEBUG=1 shows the traceback)",
+                file=sys.stderr,
+            )
+            return 1
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import warnings
 
 from ._main import load_params
 
@@ -17,9 +18,14 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
+    from ..errors import SaturationWarning
     from ..reproduce import format_table, paper_comparison
 
-    rows = paper_comparison(load_params(args.config))
+    with warnings.catch_warnings():
+        # the paper's gusts exceed the full-rejection range by design (N16): the
+        # saturation is part of the result the table reports, not news
+        warnings.simplefilter("ignore", SaturationWarning)
+        rows = paper_comparison(load_params(args.config))
     if args.json:
         print(json.dumps([r.as_json() for r in rows], indent=1))
     else:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import difflib
 import tomllib
 from pathlib import Path
 from typing import Any
@@ -57,6 +58,8 @@ def params_from_toml(cls, path: str | Path):
         raise ParameterError(f"configuration file not found: {path}") from None
     except IsADirectoryError:
         raise ParameterError(f"configuration path is a directory: {path}") from None
+    except PermissionError:
+        raise ParameterError(f"configuration file is not readable: {path}") from None
     except UnicodeDecodeError as exc:
         raise ParameterError(f"{path}: not a UTF-8 text file ({exc.reason})") from None
     except tomllib.TOMLDecodeError as exc:
@@ -72,8 +75,15 @@ def params_from_dict(cls, data: dict[str, Any], source: str = "configuration"):
 
     def put(key: str, value: Any, where: str) -> None:
         if key not in fields:
+            if not where and key in sections:
+                raise ParameterError(
+                    f"{source}: {key!r} is a section and must be a table ([{key}]), got {value!r}"
+                )
+            same = [f for f in fields if f.lower() == key.lower()]
+            close = same or difflib.get_close_matches(key, list(fields), n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else ""
             raise ParameterError(
-                f"{source}: unknown key {where}{key!r}; valid keys: {', '.join(fields)}"
+                f"{source}: unknown key {where}{key!r}{hint}; valid keys: {', '.join(fields)}"
             )
         if key in flat:
             raise ParameterError(f"{source}: key {key!r} given twice")
@@ -87,8 +97,10 @@ def params_from_dict(cls, data: dict[str, Any], source: str = "configuration"):
     for key, value in data.items():
         if isinstance(value, dict):
             if key not in sections:
+                close = difflib.get_close_matches(key, sorted(sections), n=1)
+                hint = f" (did you mean [{close[0]}]?)" if close else ""
                 raise ParameterError(
-                    f"{source}: unknown section [{key}]; valid sections: "
+                    f"{source}: unknown section [{key}]{hint}; valid sections: "
                     f"{', '.join(sorted(sections))}"
                 )
             for sub, subval in value.items():

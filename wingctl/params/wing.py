@@ -65,6 +65,8 @@ class WingParams:
     I_t_poly : tuple of 4 float
         Second moment of area of one tube versus pressure, I_t(P) in m^4
         with P in Pa, cubic, highest power first (Eq. stiffnesspressure).
+        Must be positive and increasing on [P_min, P_max] (the tubes
+        stiffen with pressure).
     theta_nat : float
         Natural curvature angle of the tubes, rad (Eq. actuatingstiffness:
         pi/4).
@@ -207,6 +209,23 @@ class WingParams:
             raise ParameterError(
                 f"I_t_poly = {self.I_t_poly!r} gives a non-positive tube second moment "
                 f"I_t(P) on [P_min, P_max] = [{self.P_min}, {self.P_max}] Pa; valid: > 0 m^4"
+            )
+        dI = np.polyder(np.asarray(self.I_t_poly, dtype=float))
+        cand = [self.P_min, self.P_max]
+        for root in np.roots(np.polyder(dI)) if dI.size > 1 else []:
+            if (
+                abs(root.imag) < 1e-12 * max(1.0, abs(root))
+                and self.P_min < root.real < self.P_max
+            ):
+                cand.append(float(root.real))
+        slope = min(float(np.polyval(dI, c)) for c in cand)
+        if not slope > 0.0:
+            at = min(cand, key=lambda c: float(np.polyval(dI, c)))
+            raise ParameterError(
+                f"I_t_poly = {self.I_t_poly!r} is not increasing on [P_min, P_max] = "
+                f"[{self.P_min}, {self.P_max}] Pa (dI_t/dP = {slope:.3g} m^4/Pa at P = "
+                f"{at:.6g} Pa); the tubes must stiffen with pressure (Sec. II-C), so "
+                "that each tube stiffness k_a is reached by exactly one pressure (trim)"
             )
         if not self.k > 0.0:
             raise ParameterError(

@@ -70,7 +70,7 @@ def test_tuned_closed_loop_with_held_noise_meets_its_target(params):
     rms = float(np.sqrt(np.mean(e**2)))
     # 4 sigma; m = 2 makes the bound conservative (the largest phase's correlation)
     assert rms == pytest.approx(target, rel=4.0 * tun.stats.rms_rel_std(e.size))
-    # against the paper's Q_22 = 1 at the same R, the tuning cuts alpha_hat noise 4x
+    # against the paper's Q_22 = 1 at the same R (9.4 mrad predicted) it is 3x quieter
     untuned = tuning.noise_error_stats(std, DT, rate, params, R=tun.R)
     assert rms < 0.5 * untuned.alpha_std
 

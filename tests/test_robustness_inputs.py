@@ -340,6 +340,10 @@ CLI_CASES = {
     "trim not a number": (["trim", "--lift-ref", "0.2N"], "--lift-ref must be a number"),
     "trim NaN": (["trim", "--lift-ref", "nan"], "--lift-ref must be finite"),
     "trim alpha infinite": (["trim", "--lift-ref", "0.2", "--alpha", "-inf"], "finite"),
+    "trim alpha in degrees": (
+        ["trim", "--lift-ref", "0.2", "--alpha", "5"],
+        "--alpha = 5.0 rad is outside the valid range [-pi/2, pi/2] rad",
+    ),
     "trim missing option": (["trim", "--alpha", "0.1"], "required: --lift-ref"),
     "trim unknown option": (["trim", "--lift-ref", "0.2", "--lift", "3"], "unrecognized"),
     "config unknown key": (

@@ -191,9 +191,11 @@ class NoiseErrorStats:
         """(max over phases of sum_l rho(l)^2, of sum_l rho(l)), all lags, alpha entry."""
         r = max(abs(np.linalg.eigvals(self._aug)))
         n_lags = int(min(200_000, math.ceil(math.log(1e-10) / math.log(max(r, 1e-300)))))
-        sq, lin = 0.0, 0.0
+        sq, lin = 1.0, 1.0
         for T in self._phases:
             g0 = (T @ self._xi @ T.T)[2, 2]
+            if not g0 > 0.0:  # no noise: nothing to correlate
+                continue
             M = self._xi.copy()
             s2 = s1 = 0.0
             for _ in range(max(n_lags, 1)):

@@ -7,11 +7,15 @@ it would make the command NaN.  With ``dropout_fallback=True`` (what
 the measurement for as long as the measurement is NaN.  During a gap the
 observer predicts the curvature from the pressure it knows and its last
 alpha_hat, so the loop keeps acting on a model-based curvature instead of
-freezing; when the measurement returns the PI switches back (the jump in
-the command is kp times the estimation error plus noise, a few hundred Pa).
+freezing; when the measurement returns the PI switches back.  The switch
+itself moves the command by kp times the curvature estimation error (690 Pa
+in the 0.5 s dropout test); the re-converging alpha_hat then moves
+theta_ref, by 10 kPa within one 0.01 s sample there: the catch-up on the
+alpha change the gap missed, which the 1 s actuator smooths.
 Holding the command instead would need a memory state and leaves the
 integrator acting on a stale error; zeroing the error drops the
-proportional action abruptly (docs/paper-notes.md, N18).
+proportional action abruptly, a jump of kp e (22 kPa mid-gust in the
+dropout test; docs/paper-notes.md, N18).
 """
 
 from __future__ import annotations

@@ -65,7 +65,7 @@ DEFAULT_P0 = np.diag([0.02**2, 0.5**2, 0.5**2])
 #: with a singular Q (e.g. diag(0, 0, q), or Q = 0) the steady Sigma is
 #: singular and the solver's absolute error on the covariance states (1e-12:
 #: ``wingctl.simulate``'s rtol 1e-6 times the covariance scale 1e-6) makes it
-#: indefinite (measured: eigenvalues down to -1.2e-12 in the observer test
+#: indefinite (measured: eigenvalues down to -1.1e-12 in the observer test
 #: with Q = 0).  With every eigenvalue of Q at least q_floor, the smallest
 #: steady eigenvalue of Sigma is about q_floor / (2 |fast pole of A|):
 #: 8.2e-10 for the paper's wing (pole -610 rad/s), 800 times that tolerance.

@@ -15,13 +15,20 @@ The public API follows the paper's block diagram:
 - fits: :func:`fit_lift_models`, :func:`load_table_i`;
 - linear analysis (:mod:`wingctl.analysis`): :func:`analyse`, :class:`Analyser`,
   :func:`envelope`.
+- robustness: :mod:`wingctl.checks` (what every run is checked for),
+  :mod:`wingctl.tuning` (R and Q_22 for an e-skin noise level),
+  :mod:`wingctl.noise` (noise and dropouts), and the warnings
+  :class:`SaturationWarning`, :class:`CovarianceWarning`.
 """
 
 from .analysis import Analyser, LinearAnalysis, analyse, envelope
 from .blocks import actuator, eskin, lift_inversion, observer, pi_controller, wing
 from .errors import (
+    CovarianceWarning,
     OperatingPointError,
+    SaturationWarning,
     WingctlError,
+    WingctlWarning,
 )
 from .loops import closed_loop, constant_pressure_loop, observer_test_loop, open_loop
 from .params import PAPER, ParameterError, WingParams
@@ -41,15 +48,18 @@ __version__ = "0.1.0"
 __all__ = [
     "PAPER",
     "Analyser",
+    "CovarianceWarning",
     "LiftFit",
     "LinearAnalysis",
     "OperatingPointError",
     "ParameterError",
+    "SaturationWarning",
     "SimulationError",
     "TrimPoint",
     "UnreachableLiftError",
     "WingParams",
     "WingctlError",
+    "WingctlWarning",
     "__version__",
     "actuator",
     "analyse",

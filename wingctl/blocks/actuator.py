@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import control as ct
+import numpy as np
 
 from ..params import WingParams
 from ._common import Kernel, make_block, resolve
@@ -24,6 +25,11 @@ class ActuatorKernel(Kernel):
 
     def g(self, x, u):
         return [x[0]]
+
+    def jacobian(self, x, u):
+        """(A, B, C, D): partial derivatives of f and g at (x, u)."""
+        r = 1.0 / self.tau_p
+        return np.array([[-r]]), np.array([[r]]), np.array([[1.0]]), np.zeros((1, 1))
 
 
 def actuator(params: WingParams | None = None, name: str = "actuator") -> ct.NonlinearIOSystem:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 
 import control as ct
+import numpy as np
 
 from ..params import WingParams
 from ._common import Kernel, make_block, resolve
@@ -60,6 +61,15 @@ class PIKernel(Kernel):
         if self.P_min < P_cmd < self.P_max or self.kt == 0.0:
             return P_cmd - self.kp * e
         return P_cmd + (self.ki / self.kt - self.kp) * e
+
+    def jacobian(self, x, u):
+        """(A, B, C, D) at (x, u); on a saturation limit the saturated branch is taken."""
+        _P_cmd, v = self.command(x[0], u[0], u[1])
+        s = 1.0 if self.P_min < v < self.P_max else 0.0  # dP_cmd/dv
+        de = np.array([[1.0, -1.0]])
+        A = np.array([[self.kt * (s - 1.0)]])
+        B = (self.ki + self.kt * (s - 1.0) * self.kp) * de
+        return A, B, np.array([[s]]), s * self.kp * de
 
 
 def pi_controller(

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import control as ct
+import numpy as np
 
 from ..params import WingParams
 from ._common import Kernel, make_block, resolve
@@ -15,6 +16,10 @@ class EskinKernel(Kernel):
 
     def g(self, x, u):
         return [u[0] + u[1]]
+
+    def jacobian(self, x, u):
+        """(A, B, C, D) of the static sensor (no states)."""
+        return np.zeros((0, 0)), np.zeros((0, 2)), np.zeros((1, 0)), np.array([[1.0, 1.0]])
 
 
 def eskin(params: WingParams | None = None, name: str = "eskin") -> ct.NonlinearIOSystem:

@@ -171,6 +171,45 @@ class EKFKernel(Kernel):
         """Kalman gain K = Sigma C^T / R at a state vector, shape (3,)."""
         return np.asarray(x, float)[3:6] * self._inv_r
 
+    def jacobian(self, x, u):
+        """(A, B, C, D): partial derivatives of f and g at (x, u).
+
+        Exact: the covariance rows use the model's second partial
+        derivatives (:meth:`WingModel.accel_second_partials`).  At an
+        equilibrium the estimate rows do not depend on the covariance (the
+        innovation is zero).
+        """
+        th, thd, al, s00, s01, s02, s11, s12, s22 = (float(v) for v in x)
+        y, P = float(u[0]), float(u[1])
+        m = self.model
+        _, a_th, a_thd, a_P, a_al = m.accel_partials(th, thd, P, al)
+        d2 = m.accel_second_partials(th, thd, P, al)  # rows a_th, a_thd, a_al
+        ir = self._inv_r if y == y else 0.0
+        e = (y - th) if y == y else 0.0
+        A = np.zeros((9, 9))
+        B = np.zeros((9, 2))
+        TH, THD, AL, S00, S01, S02, S11, S12, S22 = range(9)
+        A[0, TH], A[0, THD], A[0, S00] = -s00 * ir, 1.0, ir * e
+        A[1, TH], A[1, THD], A[1, AL], A[1, S01] = a_th - s01 * ir, a_thd, a_al, ir * e
+        A[2, TH], A[2, S02] = -s02 * ir, ir * e
+        B[0, 0], B[1, 0], B[2, 0], B[1, 1] = s00 * ir, s01 * ir, s02 * ir, a_P
+        A[3, S01], A[3, S00] = 2.0, -2.0 * s00 * ir
+        # rows with r0, r1, r2: the model-dependent parts, over (th, thd, P, al)
+        dr0 = d2[0] * s00 + d2[1] * s01 + d2[2] * s02
+        dr1 = d2[0] * s01 + d2[1] * s11 + d2[2] * s12
+        dr2 = d2[0] * s02 + d2[1] * s12 + d2[2] * s22
+        for row, dr in ((4, dr0), (6, 2.0 * dr1), (7, dr2)):
+            A[row, TH], A[row, THD], A[row, AL] = dr[0], dr[1], dr[3]
+            B[row, 1] = dr[2]
+        A[4, S11], A[4, S00], A[4, S01], A[4, S02] = 1.0, a_th - s01 * ir, a_thd - s00 * ir, a_al
+        A[5, S12], A[5, S00], A[5, S02] = 1.0, -s02 * ir, -s00 * ir
+        A[6, S01], A[6, S11], A[6, S12] = 2.0 * a_th - 2.0 * s01 * ir, 2.0 * a_thd, 2.0 * a_al
+        A[7, S02], A[7, S12], A[7, S22], A[7, S01] = a_th - s01 * ir, a_thd, a_al, -s02 * ir
+        A[8, S02] = -2.0 * s02 * ir
+        C = np.zeros((3, 9))
+        C[0, 0] = C[1, 1] = C[2, 2] = 1.0
+        return A, B, C, np.zeros((3, 2))
+
 
 def steady_covariance(
     params: WingParams, theta: float, P: float, alpha: float, Q=None, R: float | None = None

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import control as ct
+import numpy as np
 
 from ..params import WingParams
 from ..physics.lift import lift_inverse
@@ -19,6 +20,12 @@ class ReferenceKernel(Kernel):
 
     def g(self, x, u):
         return [lift_inverse(u[0], u[1], self.params)]
+
+    def jacobian(self, x, u):
+        """(A, B, C, D) of the static inversion (no states)."""
+        p = self.params
+        D = np.array([[1.0 / p.F_theta, -p.F_alpha / p.F_theta]])
+        return np.zeros((0, 0)), np.zeros((0, 2)), np.zeros((1, 0)), D
 
 
 def lift_inversion(

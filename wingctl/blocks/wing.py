@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import control as ct
+import numpy as np
 
 from ..params import WingParams
 from ..physics.dynamics import WingModel
@@ -25,6 +26,17 @@ class WingKernel(Kernel):
 
     def g(self, x, u):
         return [x[0], self.model.lift(x[0], u[1])]
+
+    def jacobian(self, x, u):
+        """(A, B, C, D): partial derivatives of f and g at (x, u) (exact)."""
+        _, a_th, a_thd, a_P, a_al = self.model.accel_partials(x[0], x[1], u[0], u[1])
+        p = self.model.params
+        return (
+            np.array([[0.0, 1.0], [a_th, a_thd]]),
+            np.array([[0.0, 0.0], [a_P, a_al]]),
+            np.array([[1.0, 0.0], [p.F_theta, 0.0]]),
+            np.array([[0.0, 0.0], [0.0, p.F_alpha]]),
+        )
 
 
 def wing(params: WingParams | None = None, name: str = "wing") -> ct.NonlinearIOSystem:

@@ -11,6 +11,8 @@ python-control blocks, the observer and the fast simulation path all call it.
 
 from __future__ import annotations
 
+import numpy as np
+
 from ..params import WingParams
 from .lift import lift_force, lift_torque
 from .mass import MassModel
@@ -57,6 +59,26 @@ class WingModel:
         self.D = damping(params)
         self.theta_nat = params.theta_nat
         self.tau_theta, self.tau_alpha = params.tau_theta, params.tau_alpha
+        # the mass series as Python floats: the same arithmetic as MassModel.scalar
+        # (bit for bit), four times faster than iterating over numpy scalars
+        self._mass_c = tuple(float(c) for c in self.mass._c)
+        self._mass_c1 = tuple(float(c) for c in self.mass._c1)
+        self._mass_c2 = tuple(float(c) for c in self.mass._c2)
+        c = self.mass.coefficients
+        k = range(len(c))
+        self._mass_c3 = tuple(float(c[j] * j * (j - 1) * (j - 2)) for j in k if j >= 3)[::-1]
+
+    def mass_scalar(self, theta: float) -> tuple[float, float, float]:
+        """(M, M', M'') at one float theta, as ``self.mass.scalar`` (kg m^2 per rad^n)."""
+        z = theta * theta
+        M = Mz = Mzz = 0.0
+        for ci in self._mass_c:
+            M = M * z + ci
+        for ci in self._mass_c1:
+            Mz = Mz * z + ci
+        for ci in self._mass_c2:
+            Mzz = Mzz * z + ci
+        return M, 2.0 * theta * Mz, 2.0 * Mz + 4.0 * z * Mzz
 
     def n_k_a(self, P):
         """Total tube stiffness n_tubes k_a(P), N m/rad."""
@@ -82,7 +104,7 @@ class WingModel:
 
     def accel(self, theta, theta_dot, P, alpha):
         """Angular acceleration theta'', rad/s^2 (Eq. state)."""
-        M, dM, _ = self.mass.scalar(theta)
+        M, dM, _ = self.mass_scalar(theta)
         return -self.generalized_force(theta, theta_dot, P, alpha, dM) / M
 
     def accel_partials(self, theta, theta_dot, P, alpha):
@@ -93,7 +115,7 @@ class WingModel:
         a, da_dtheta, da_dtheta_dot, da_dP, da_dalpha
             rad/s^2, 1/s^2, 1/s, rad/(s^2 Pa), 1/s^2.
         """
-        M, dM, d2M = self.mass.scalar(theta)
+        M, dM, d2M = self.mass_scalar(theta)
         nka = self.n_k_a(P)
         a = -self.generalized_force(theta, theta_dot, P, alpha, dM) / M
         dN_dth = 0.5 * d2M * theta_dot * theta_dot + self.k + nka + self.tau_theta
@@ -101,3 +123,36 @@ class WingModel:
         dN_dP = _horner(self._dnka, P) * (theta - self.theta_nat)
         # a = -N/M  =>  da/dtheta = -(dN/dtheta + a M')/M
         return (a, -(dN_dth + a * dM) / M, -dN_dthd / M, -dN_dP / M, -self.tau_alpha / M)
+
+    def accel_second_partials(self, theta, theta_dot, P, alpha):
+        """Partial derivatives of (da/dtheta, da/dtheta_dot, da/dalpha), exact.
+
+        Returns
+        -------
+        ndarray (3, 4)
+            Rows d(a_theta), d(a_theta_dot), d(a_alpha); columns d/dtheta,
+            d/dtheta_dot, d/dP, d/dalpha (the EKF's covariance Jacobian).
+        """
+        M, dM, d2M = self.mass_scalar(theta)
+        z = theta * theta
+        Mzz = Mzzz = 0.0
+        for ci in self._mass_c2:
+            Mzz = Mzz * z + ci
+        for ci in self._mass_c3:
+            Mzzz = Mzzz * z + ci
+        d3M = theta * (12.0 * Mzz + 8.0 * z * Mzzz)
+        a, a_th, a_thd, a_P, a_al = self.accel_partials(theta, theta_dot, P, alpha)
+        dnka = _horner(self._dnka, P)
+        thd2 = theta_dot * theta_dot
+        return np.array(
+            [
+                [
+                    -(0.5 * d3M * thd2 + 2.0 * a_th * dM + a * d2M) / M,
+                    -(d2M * theta_dot + a_thd * dM) / M,
+                    -(dnka + a_P * dM) / M,
+                    -(a_al * dM) / M,
+                ],
+                [-(d2M * theta_dot + a_thd * dM) / M, -dM / M, 0.0, 0.0],
+                [-a_al * dM / M, 0.0, 0.0, 0.0],
+            ]
+        )

@@ -10,6 +10,11 @@ dependencies:
   - numpy>=1.26
   - scipy>=1.11
   - matplotlib>=3.8
+  - numba>=0.60
+  - pandas>=2.1
+  - tqdm>=4.66
+  - dask>=2024.1
+  - distributed>=2024.1
   # dev
   - pytest>=8
   - ruff>=0.6

@@ -16,6 +16,7 @@ from typing import Any
 import control as ct
 import numpy as np
 
+from ._solvers import check_fast_options, raise_if_failed, solve_fast, solve_flat
 from .errors import SimulationError
 
 __all__ = ["SimulationError", "simulate", "state_scales"]
@@ -29,8 +30,12 @@ _STATE_SCALE = {
     "theta_dot": 1.0,  # rad/s
     "theta_hat": 1.0,
     "theta_dot_hat": 1.0,
-    "alpha_hat": 1.0,
-    "integral": 1.0,  # rad s (PI integrator state)
+    # alpha_hat feeds the lift inversion (theta_ref moves 1.55 rad per rad of it): at
+    # scale 1 LSODA's global error in it reached 1.1e-6 rad on the +-5 deg steps; at
+    # 0.1 it stays below 3e-7 rad for no measurable cost (benchmarks/run.py)
+    "alpha_hat": 0.1,
+    "P_i": 1e4,  # Pa (PI integral action)
+    "integral": 1.0,  # rad s (an integrator on the curvature error)
 }
 _COVARIANCE_SCALE = 1e-6
 
@@ -164,6 +169,7 @@ def simulate(
     atol: float | np.ndarray | None = None,
     max_step: float | None = None,
     t_eval=None,
+    fast: bool = False,
     **solve_ivp_kwargs,
 ) -> ct.TimeResponseData:
     """Simulate a wingctl (or any python-control) system with a stiff-capable solver.
@@ -200,6 +206,16 @@ def simulate(
         changes between samples are never stepped over.
     t_eval : array_like, optional
         Output times (default ``t``).
+    fast : bool
+        False (default): ``scipy.integrate.solve_ivp`` on the blocks' Python
+        kernels (for loops of :mod:`wingctl.loops`, with their exact
+        Jacobian), or python-control's ``input_output_response`` for other
+        systems.  True: the loop compiled with numba and integrated by an
+        adaptive Radau IIA method that steps on the input grid
+        (:mod:`wingctl.fast`), 10-1000 times faster, same ``rtol``/``atol``
+        (it agrees with the normal path to ~1e-7 at the defaults); only
+        for loops of wingctl's blocks, and without ``method``, ``max_step``
+        or other solve_ivp options.
     **solve_ivp_kwargs
         Passed to ``solve_ivp`` (e.g. ``jac``).  A terminal divergence event is
         always added: a state beyond ``DIVERGENCE_BOUND`` times its typical
@@ -236,41 +252,38 @@ def simulate(
         raise ValueError(f"initial state is not finite: {x0}")
     if atol is None:
         atol = rtol * state_scales(system)
+    t_out = None if t_eval is None else np.asarray(t_eval, float)
+    if fast:
+        check_fast_options(method, max_step, solve_ivp_kwargs)
+        return solve_fast(system, t, U, x0, t_out, rtol, atol)
     kw = dict(solve_ivp_kwargs)
     kw.update(method=method, rtol=rtol, atol=atol)
     kw["max_step"] = float(np.min(np.diff(t))) if max_step is None else max_step
     scales = state_scales(system)
     user_events = kw.pop("events", None)
-    diverged = _divergence_event(scales)
-    events = [diverged]
-    if user_events is not None:
-        events += list(user_events) if isinstance(user_events, list | tuple) else [user_events]
-    kw["events"] = events
-    resp = ct.input_output_response(
-        system,
-        t,
-        U,
-        x0,
-        evaluation_times=t if t_eval is None else np.asarray(t_eval, float),
-        solve_ivp_kwargs=kw,
-        ignore_errors=True,
-        return_states=True,
+    user_events = (
+        []
+        if user_events is None
+        else (list(user_events) if isinstance(user_events, list | tuple) else [user_events])
     )
-    if not resp.success:
-        t_stop = float(resp.time[-1]) if resp.time.size else float(t[0])
-        raise SimulationError(resp.message or "unknown solver failure", t_stop, system.name)
-    if resp.time.size == 0 or resp.time[-1] < (t[-1] if t_eval is None else t_eval[-1]):
-        t_stop = (
-            diverged.t_diverged
-            if np.isfinite(diverged.t_diverged)
-            else (float(resp.time[-1]) if resp.time.size else float(t[0]))
+    diverged = _divergence_event(scales)
+    if getattr(system, "flat", False):
+        if user_events:
+            kw["events"] = user_events
+        limits = DIVERGENCE_BOUND * scales
+        resp = solve_flat(system, t, U, x0, t if t_out is None else t_out, kw, limits)
+    else:
+        kw["events"] = [diverged, *user_events]
+        resp = ct.input_output_response(
+            system,
+            t,
+            U,
+            x0,
+            evaluation_times=t if t_out is None else t_out,
+            solve_ivp_kwargs=kw,
+            ignore_errors=True,
+            return_states=True,
         )
-        x_last = resp.states[:, -1] if resp.time.size else x0
-        worst = int(np.argmax(np.where(np.isfinite(x_last), np.abs(x_last) / scales, np.inf)))
-        raise SimulationError(
-            f"state {system.state_labels[worst]!r} diverged (beyond {DIVERGENCE_BOUND:g} times "
-            f"its typical size {scales[worst]:g}, or not finite)",
-            t_stop,
-            system.name,
-        )
+    t_end = t[-1] if t_out is None else t_out[-1]
+    raise_if_failed(resp, system, t[0], t_end, x0, scales, diverged.t_diverged, DIVERGENCE_BOUND)
     return resp

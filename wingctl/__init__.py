@@ -9,7 +9,9 @@ The public API follows the paper's block diagram:
 - loops (``ct.interconnect`` of blocks): :func:`open_loop`,
   :func:`closed_loop`, :func:`constant_pressure_loop`,
   :func:`observer_test_loop`;
-- :func:`simulate` - stiff-aware simulation with named inputs;
+- :func:`simulate` - stiff-aware simulation with named inputs (``fast=True``:
+  the loop compiled with numba, :mod:`wingctl.fast`);
+- :func:`montecarlo` - batch runs over gusts and plant uncertainty;
 - statics: :func:`trim`, :func:`equilibrium_theta`, :func:`lift_range`,
   :func:`full_rejection_range`;
 - fits: :func:`fit_lift_models`, :func:`load_table_i`.
@@ -21,6 +23,7 @@ from .errors import (
     WingctlError,
 )
 from .loops import closed_loop, constant_pressure_loop, observer_test_loop, open_loop
+from .montecarlo import montecarlo
 from .params import PAPER, ParameterError, WingParams
 from .physics.fits import LiftFit, fit_lift_models, load_table_i
 from .physics.statics import (
@@ -56,6 +59,7 @@ __all__ = [
     "lift_inversion",
     "lift_range",
     "load_table_i",
+    "montecarlo",
     "observer",
     "observer_test_loop",
     "open_loop",

@@ -14,7 +14,7 @@ from ..params import WingParams
 __all__ = ["COMMANDS", "Parser", "finite", "load_params", "main"]
 
 #: Command modules, in the order ``wingctl --help`` lists them.
-COMMANDS = ("trim", "simulate", "reproduce")
+COMMANDS = ("trim", "simulate", "reproduce", "montecarlo")
 
 
 class UsageError(Exception):

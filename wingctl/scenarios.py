@@ -90,6 +90,7 @@ def observer_test(
     params: WingParams | None = None,
     spec: ObserverTestSpec = OBSERVER_TEST,
     dt: float = 0.01,
+    fast: bool = True,
     **observer_kw,
 ) -> Run:
     """The paper's EKF test: pressure and alpha steps, wrong initial estimate.
@@ -103,6 +104,9 @@ def observer_test(
         timing).
     dt : float
         Sample time of inputs and outputs, s.
+    fast : bool
+        Simulate on the compiled fast path (default; see
+        :func:`wingctl.simulate`), or on the blocks' Python kernels.
     **observer_kw
         ``Q``, ``R``, ``P0`` for :func:`wingctl.observer`.
 
@@ -128,7 +132,7 @@ def observer_test(
         "observer_theta_hat": spec.theta_hat0,
         "observer_alpha_hat": spec.alpha_hat0,
     }
-    sig = signals(simulate(loop, t, {"P_cmd": P_cmd, "alpha": alpha}, x0))
+    sig = signals(simulate(loop, t, {"P_cmd": P_cmd, "alpha": alpha}, x0, fast=fast))
     m: dict[str, float] = {}
     a_times = [s[0] for s in spec.alpha_schedule]
     ends = [*a_times[1:], spec.duration]
@@ -160,8 +164,12 @@ def steps(
     spec: StepSpec = STEP_TEST,
     dt: float = 0.01,
     F_ref: float | None = None,
+    fast: bool = True,
 ) -> Run:
     """The paper's +-5 deg alpha steps at F_ref, controlled and at constant pressure.
+
+    ``fast`` chooses the compiled fast path (default) or the Python kernels
+    (:func:`wingctl.simulate`).
 
     Returns
     -------
@@ -176,9 +184,11 @@ def steps(
     F_ref = p.F_ref if F_ref is None else F_ref
     t = _grid(spec.duration, dt)
     alpha = schedule(t, spec.alpha_schedule)
-    ctrl = signals(simulate(closed_loop(p), t, {"F_ref": F_ref, "alpha": alpha}, "trim"))
+    ctrl = signals(
+        simulate(closed_loop(p), t, {"F_ref": F_ref, "alpha": alpha}, "trim", fast=fast)
+    )
     cp_loop = constant_pressure_loop(p)
-    unc = signals(simulate(cp_loop, t, {"alpha": alpha}, "trim"))
+    unc = signals(simulate(cp_loop, t, {"alpha": alpha}, "trim", fast=fast))
     m: dict[str, float] = {}
     times = [s[0] for s in spec.alpha_schedule]
     ends = [*times[1:], spec.duration]
@@ -270,8 +280,12 @@ def gust_study(
     family: GustFamily = PAPER_GUSTS,
     dt: float = 0.01,
     F_ref: float | None = None,
+    fast: bool = True,
 ) -> Run:
     """Lift through a train of 1-cosine gusts, controlled and at constant pressure.
+
+    ``fast`` chooses the compiled fast path (default) or the Python kernels
+    (:func:`wingctl.simulate`).
 
     Returns
     -------
@@ -286,8 +300,10 @@ def gust_study(
     F_ref = p.F_ref if F_ref is None else F_ref
     t = family.time(dt)
     alpha = family.alpha(t)
-    ctrl = signals(simulate(closed_loop(p), t, {"F_ref": F_ref, "alpha": alpha}, "trim"))
-    unc = signals(simulate(constant_pressure_loop(p), t, {"alpha": alpha}, "trim"))
+    ctrl = signals(
+        simulate(closed_loop(p), t, {"F_ref": F_ref, "alpha": alpha}, "trim", fast=fast)
+    )
+    unc = signals(simulate(constant_pressure_loop(p), t, {"alpha": alpha}, "trim", fast=fast))
     rc, ru = rmse(ctrl["F_l"], F_ref), rmse(unc["F_l"], F_ref)
     at_limit = (ctrl["P_cmd"] <= p.P_min) | (ctrl["P_cmd"] >= p.P_max)
     m = {
@@ -313,6 +329,7 @@ def gust_sensitivity(
     family: GustFamily = PAPER_GUSTS,
     dt: float = 0.02,
     F_ref: float | None = None,
+    fast: bool = True,
 ) -> dict[str, np.ndarray]:
     """Both lift RMSEs and their ratio over gust amplitude and duration.
 
@@ -324,6 +341,8 @@ def gust_sensitivity(
         Gust durations, s; default 1 to 8 s.
     family : GustFamily
         Shape (count, signs, gap, lead) kept from this family.
+    fast : bool
+        Simulate on the compiled fast path (default) or the Python kernels.
 
     Returns
     -------
@@ -346,7 +365,8 @@ def gust_sensitivity(
     ru = np.empty_like(rc)
     for i, a in enumerate(amplitudes):
         for j, d in enumerate(durations):
-            run = gust_study(p, family.replace(amplitude=float(a), duration=float(d)), dt, F_ref)
+            fam = family.replace(amplitude=float(a), duration=float(d))
+            run = gust_study(p, fam, dt, F_ref, fast=fast)
             rc[i, j] = run.metrics["rmse_controlled"]
             ru[i, j] = run.metrics["rmse_uncontrolled"]
     return {

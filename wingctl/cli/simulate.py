@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import argparse
+
 import numpy as np
 
 from ._main import finite, load_params
@@ -38,6 +40,12 @@ def register(sub) -> None:
         help="e-skin noise standard deviation, rad (one sample per input row)",
     )
     p.add_argument("--seed", type=int, default=None, metavar="N", help="noise seed")
+    p.add_argument(
+        "--fast",
+        action=argparse.BooleanOptionalAction,
+        default=True,
+        help="compiled fast path (default); --no-fast: LSODA on the Python kernels",
+    )
     p.add_argument("--config", metavar="FILE", help="wing configuration (TOML)")
     p.add_argument("-o", "--output", required=True, metavar="OUT.csv", help="output CSV")
     p.set_defaults(func=run)
@@ -65,7 +73,7 @@ def run(args) -> int:
     else:
         sys = constant_pressure_loop(p, P=args.pressure)
         inputs = {"alpha": alpha, "theta_noise": noise}
-    resp = simulate(sys, t, inputs, initial_state="trim")
+    resp = simulate(sys, t, inputs, initial_state="trim", fast=args.fast)
     y = dict(zip(resp.output_labels, resp.outputs, strict=True))
     if "theta_ref" not in y:
         # the uncontrolled wing has no controller: report the reference the lift

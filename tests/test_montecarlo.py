@@ -1,0 +1,125 @@
+"""Batch Monte Carlo: runs equal single runs, every backend gives the same DataFrame."""
+
+import json
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import wingctl
+from wingctl import gusts, scenarios
+from wingctl.cli import main
+from wingctl.errors import OperatingPointError
+from wingctl.montecarlo import METRICS, Uncertainty, montecarlo, sample, single_run
+
+
+@pytest.fixture(scope="module")
+def batch():
+    # seed 0: runs 0 and 11 are plants the nominal controller cannot hold at rest
+    return montecarlo(12, seed=0, workers=1, progress=False)
+
+
+def test_columns_and_reproducible_samples(batch, params):
+    assert list(batch.columns) == [
+        "amplitude",
+        "duration",
+        *Uncertainty().spread,
+        *METRICS,
+        "error",
+    ]
+    assert batch.index.name == "run" and len(batch) == 12
+    again = sample(12, Uncertainty(), params, seed=0)
+    pd.testing.assert_frame_equal(batch[again.columns], again)
+    lo, hi = Uncertainty().amplitude
+    assert batch["amplitude"].between(lo, hi).all()
+    # run i does not depend on how many runs are drawn
+    pd.testing.assert_frame_equal(sample(5, Uncertainty(), params, seed=0), again.iloc[:5])
+    # log-normal factors: the stiffness spread is 5 % (a loose check on 200 draws)
+    big = sample(200, Uncertainty(), params, seed=1)
+    assert np.std(np.log(big["E_w"] / params.E_w)) == pytest.approx(0.05, rel=0.2)
+
+
+@pytest.mark.parametrize("run", [1, 4, 9])
+def test_batch_rows_equal_single_runs(batch, run, params):
+    row = batch.iloc[run]
+    metrics = single_run(row[: 2 + len(Uncertainty().spread)].to_dict(), params)
+    for k in METRICS:
+        assert metrics[k] == row[k], k  # same numbers through the same code: exact
+    assert row["error"] == ""
+
+
+def test_runs_without_a_steady_state_are_reported(batch, params):
+    bad = batch[batch["error"] != ""]
+    assert list(bad.index) == [0, 11]
+    assert bad[list(METRICS[1:])].isna().all().all() and not bad["stable"].any()
+    with pytest.raises(OperatingPointError):
+        single_run(bad.iloc[0][: 2 + len(Uncertainty().spread)].to_dict(), params)
+
+
+def test_no_uncertainty_reproduces_the_gust_study(params):
+    spec = Uncertainty(amplitude=(0.15, 0.15), duration=(2.0, 2.0), spread={})
+    df = montecarlo(1, uncertainty=spec, workers=1, progress=False)
+    fam = gusts.PAPER_GUSTS.replace(amplitude=0.15, duration=2.0)
+    run = scenarios.gust_study(params, fam, dt=0.02)
+    # the Monte Carlo's Newton steady state equals the closed-form trim to ~1e-10
+    assert df["lift_rmse"].iloc[0] == pytest.approx(run.metrics["rmse_controlled"], abs=1e-9)
+    assert df["saturation_time"].iloc[0] == pytest.approx(run.metrics["saturation_time"])
+    assert bool(df["stable"].iloc[0])
+
+
+def test_local_pool_gives_the_same_dataframe(batch):
+    par = montecarlo(12, seed=0, workers=2, chunk_size=3, progress=False)
+    pd.testing.assert_frame_equal(par, batch)
+
+
+def test_dask_backend_gives_the_same_dataframe(batch):
+    distributed = pytest.importorskip("distributed")
+    with (
+        distributed.LocalCluster(
+            n_workers=1, threads_per_worker=2, processes=False, dashboard_address=None
+        ) as cluster,
+        distributed.Client(cluster) as client,
+    ):
+        df = montecarlo(12, seed=0, backend="dask", client=client, chunk_size=5, progress=False)
+    pd.testing.assert_frame_equal(df, batch)
+
+
+def test_bad_arguments():
+    with pytest.raises(ValueError, match="n = 0"):
+        montecarlo(0, progress=False)
+    with pytest.raises(ValueError, match="backend"):
+        montecarlo(2, backend="spark", progress=False)
+    with pytest.raises(ValueError, match="client"):
+        montecarlo(2, backend="dask", progress=False)
+    with pytest.raises(ValueError, match="workers"):
+        montecarlo(2, workers=0, progress=False)
+    with pytest.raises(ValueError, match="unknown wing parameter"):
+        Uncertainty(spread={"E_q": 0.1})
+    with pytest.raises(ValueError, match="lo <= hi"):
+        Uncertainty(duration=(3.0, 1.0))
+
+
+def test_cli_json(capsys):
+    assert main(["montecarlo", "--n", "3", "--workers", "1", "--json", "--no-progress"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["n"] == 3 and len(out["runs"]) == 3
+    assert out["summary"]["runs"] == 3
+    ok = [r for r in out["runs"] if r["error"] == ""]
+    assert all(r["lift_rmse"] is None for r in out["runs"] if r["error"])  # NaN -> null
+    assert out["summary"]["failed"] == 3 - len(ok)
+    assert out["summary"]["lift_rmse"]["max"] == pytest.approx(max(r["lift_rmse"] for r in ok))
+
+
+def test_cli_text_and_csv(tmp_path, capsys):
+    out_csv = tmp_path / "mc.csv"
+    assert main(["montecarlo", "--n", "2", "--workers", "1", "-o", str(out_csv)]) == 0
+    text = capsys.readouterr().out
+    assert "lift_rmse (N)" in text and "2 runs" in text
+    assert len(pd.read_csv(out_csv)) == 2
+
+
+@pytest.mark.parametrize("argv", [["--n", "0"], ["--n", "x"], ["--workers", "0"], ["--dt", "-1"]])
+def test_cli_bad_input(argv, capsys):
+    assert main(["montecarlo", *argv]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and wingctl.__name__ in err[0]

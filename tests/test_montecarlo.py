@@ -7,10 +7,12 @@ import pandas as pd
 import pytest
 
 import wingctl
+import wingctl.fast
 from wingctl import gusts, scenarios
 from wingctl.cli import main
 from wingctl.errors import OperatingPointError
 from wingctl.montecarlo import METRICS, Uncertainty, montecarlo, sample, single_run
+from wingctl.montecarlo.runs import _plant, uncertain_loop
 
 
 @pytest.fixture(scope="module")
@@ -48,12 +50,32 @@ def test_batch_rows_equal_single_runs(batch, run, params):
     assert row["error"] == ""
 
 
-def test_runs_without_a_steady_state_are_reported(batch, params):
-    bad = batch[batch["error"] != ""]
-    assert list(bad.index) == [0, 11]
-    assert bad[list(METRICS[1:])].isna().all().all() and not bad["stable"].any()
+def test_unstable_resting_states_are_flagged(batch, params):
+    # seed 0: runs 0 and 11 are plants the nominal controller cannot hold at rest
+    assert list(batch.index[~batch["stable"].astype(bool)]) == [0, 11]
+    n = 2 + len(Uncertainty().spread)
+    t = np.linspace(0.0, 40.0, 2001)
+    for run, grows in ((0, True), (1, False)):
+        sys = uncertain_loop(_plant(batch.iloc[run][:n].to_dict(), params), params)
+        u0 = {"F_ref": params.F_ref, "alpha": 0.0, "theta_noise": 0.0}
+        x0 = sys.trim_state(u0) * (1.0 + 1e-6)  # a nudge off the resting state
+        r = wingctl.simulate(sys, t, u0, x0, fast=True)
+        P = r.outputs[sys.output_labels.index("P")]
+        # unstable: a limit cycle between the pressure limits; stable: back to rest
+        assert (np.ptp(P[-500:]) > 1e3) == grows  # Pa
+
+
+def test_runs_that_fail_are_reported(monkeypatch, params):
+    def no_rest(*args, **kwargs):
+        raise OperatingPointError("no steady state found (test)")
+
+    monkeypatch.setattr(wingctl.fast, "steady_state", no_rest)
+    df = montecarlo(2, seed=0, workers=1, progress=False)
+    assert (df["error"] == "no steady state found (test)").all()
+    assert df[[m for m in METRICS if m != "stable"]].isna().all().all()
+    assert not df["stable"].astype(bool).any()
     with pytest.raises(OperatingPointError):
-        single_run(bad.iloc[0][: 2 + len(Uncertainty().spread)].to_dict(), params)
+        single_run(sample(1, Uncertainty(), params).iloc[0].to_dict(), params)
 
 
 def test_no_uncertainty_reproduces_the_gust_study(params):

@@ -94,21 +94,26 @@ def integrate(
     atol = np.ascontiguousarray(np.broadcast_to(atol, x0.shape), float)
     prm = program.params if params is None else np.ascontiguousarray(params, float)
     X = np.empty((program.nstates, t.size))
-    status, k, n_acc, n_rej, n_f, n_j, n_lu = _radau.integrate(
-        t,
-        U,
-        x0,
-        float(rtol),
-        atol,
-        program.prog,
-        program.feed,
-        prm,
-        program.n_y,
-        program.n_u,
-        X,
-        int(max_steps),
-        NEWTON_TOL,
-    )
+    X[:, 0] = x0
+    counts = (0, 0, 0, 0, 0)
+    if np.any(~(np.abs(x0) <= 1e9 * atol / rtol)):  # beyond the divergence bound, or NaN
+        status, k = _radau.DIVERGED, 0
+    else:
+        status, k, *counts = _radau.integrate(
+            t,
+            U,
+            x0,
+            float(rtol),
+            atol,
+            program.prog,
+            program.feed,
+            prm,
+            program.n_y,
+            program.n_u,
+            X,
+            int(max_steps),
+            NEWTON_TOL,
+        )
     if status != _radau.OK:
         t_stop = float(t[min(k, t.size - 1)])
         if status == _radau.DIVERGED:
@@ -131,5 +136,5 @@ def integrate(
     _radau.outputs_on_grid(
         X, U, program.prog, program.feed, program.outs, prm, program.n_y, program.n_u, Y
     )
-    stats = dict(steps=n_acc, rejected=n_rej, nfev=n_f, njev=n_j, nlu=n_lu)
+    stats = dict(zip(("steps", "rejected", "nfev", "njev", "nlu"), counts, strict=True))
     return FastResult(X, Y, stats)

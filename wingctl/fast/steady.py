@@ -32,21 +32,25 @@ def _norm(f, scales):
 
 @nb.njit(cache=True)
 def _newton_nb(x, u, prog, feed, prm, n_y, n_u, scales, max_iter):
-    """Damped Newton on the compiled right-hand side; returns (converged, x, |f|)."""
+    """Newton on the compiled right-hand side; returns (converged, x, |f|).
+
+    Full steps: the residual norm is no merit function here (the Riccati rows
+    are quadratic and scaled by 1e-6, so a good step may raise it for one
+    iteration); a run-away residual or a non-finite one stops the iteration.
+    """
     n = x.shape[0]
     yw = np.empty(n_y)
     uw = np.empty(n_u)
     f = np.empty(n)
     fp = np.empty(n)
-    fn = np.empty(n)
     xp = np.empty(n)
-    xn = np.empty(n)
     J = np.empty((n, n))
     piv = np.empty(n, np.int64)
     dx = np.empty(n)
     x = x.copy()
     rhs(x, u, prog, feed, prm, yw, uw, f)
     norm0 = _norm(f, scales)
+    first = norm0
     for _ in range(max_iter):
         if norm0 == 0.0:
             return True, x, norm0
@@ -63,30 +67,17 @@ def _newton_nb(x, u, prog, feed, prm, n_y, n_u, scales, max_iter):
         for i in range(n):
             dx[i] = -f[i]
         _lu_solve(J, piv, dx)
-        step = 1.0
-        norm1 = norm0
-        while True:
-            for i in range(n):
-                xn[i] = x[i] + step * dx[i]
-            rhs(xn, u, prog, feed, prm, yw, uw, fn)
-            norm1 = _norm(fn, scales)
-            if norm1 == norm1 and norm1 < norm0 * (1.0 - 1e-4 * step):
-                break
-            step *= 0.5
-            if step < 1e-4:
-                break
         small = True
         for i in range(n):
-            if abs(step * dx[i]) >= 1e-10 * scales[i]:
+            if abs(dx[i]) >= 1e-10 * scales[i]:
                 small = False
+            x[i] += dx[i]
+        rhs(x, u, prog, feed, prm, yw, uw, f)
+        norm0 = _norm(f, scales)
         if small:
             return True, x, norm0
-        if step < 1e-4:
-            return False, x, norm0  # no descent: not near a root
-        for i in range(n):
-            x[i] = xn[i]
-            f[i] = fn[i]
-        norm0 = norm1
+        if not (norm0 <= 1e6 * max(first, 1e-6)):
+            return False, x, norm0
     return False, x, norm0
 
 
@@ -111,6 +102,24 @@ def _newton(program: Program, u, guess, scales, params, max_iter: int) -> np.nda
     return x
 
 
+def _continue(program, u, guess, scales, p0, p1, max_halvings: int = 6) -> np.ndarray:
+    """Newton along params = p0 + s (p1 - p0), s from 0 to 1 in adaptive steps."""
+    x = np.asarray(guess, dtype=float)
+    s, ds = 0.0, 0.25
+    while s < 1.0:
+        step = min(ds, 1.0 - s)
+        try:
+            x = _newton(program, u, x, scales, p0 + (s + step) * (p1 - p0), 12)
+        except OperatingPointError:
+            ds = 0.5 * step
+            if ds < 0.25 / 2**max_halvings:
+                raise
+            continue
+        s += step
+        ds = min(2.0 * step, 0.5)
+    return _newton(program, u, x, scales, p1, 40)  # polish at exactly p1
+
+
 def jacobian(program: Program, x, u, scales, params: np.ndarray | None = None) -> np.ndarray:
     """df/dx of the compiled loop at (x, u) by forward differences (relative step 1e-7)."""
     x = np.asarray(x, dtype=float)
@@ -132,12 +141,14 @@ def steady_state(
     params: np.ndarray | None = None,
     max_iter: int = 40,
     settle: float = 200.0,
+    start_params: np.ndarray | None = None,
 ) -> np.ndarray:
     """The state x with f(x, u) = 0 near ``guess``, or that the loop settles to from it.
 
-    Damped Newton from ``guess`` first; if it fails, the loop is integrated
-    with the constant inputs for ``settle`` seconds from ``guess`` (loosely:
-    rtol 1e-4, Newton polishes) and Newton resumes from the state it reached.
+    Newton from ``guess`` (after continuation from ``start_params`` when
+    given); if that fails, the loop is integrated with the constant inputs for
+    ``settle`` seconds from ``guess`` (loosely: rtol 1e-4, Newton polishes)
+    and Newton resumes from the state it reached.
 
     Parameters
     ----------
@@ -156,6 +167,11 @@ def steady_state(
         Newton iterations allowed (each attempt).
     settle : float
         Settling time, s, of the fallback (0: no fallback).
+    start_params : ndarray, optional
+        Parameters at which ``guess`` is a steady state (e.g. the nominal
+        wing's): the steady state is then continued from them to ``params``
+        (Newton at each of a few intermediate parameter sets), which finds a
+        far steady state in a few milliseconds where Newton alone fails.
 
     Returns
     -------
@@ -167,6 +183,12 @@ def steady_state(
         If neither attempt converges (e.g. the loop oscillates in a limit
         cycle: it has no steady state it can rest at).
     """
+    target = program.params if params is None else np.asarray(params, dtype=float)
+    if start_params is not None:
+        try:
+            return _continue(program, u, guess, scales, np.asarray(start_params, float), target)
+        except OperatingPointError:
+            pass
     try:
         return _newton(program, u, guess, scales, params, 8)
     except OperatingPointError:

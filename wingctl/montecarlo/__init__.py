@@ -16,10 +16,12 @@ from __future__ import annotations
 
 import os
 from collections.abc import Callable
-
-import pandas as pd
+from typing import TYPE_CHECKING
 
 from ..params import WingParams
+
+if TYPE_CHECKING:
+    import pandas
 from .runs import METRICS, run_rows, single_run, uncertain_loop
 from .spec import DEFAULT_SPREAD, Uncertainty, sample
 
@@ -52,13 +54,9 @@ def _local(tasks, workers: int, tick: Callable[[int], None]):
         return
     from concurrent.futures import ProcessPoolExecutor, as_completed
 
-    # run one chunk here first: the compiled code is then loaded before the pool
-    # forks (where the platform forks), and the first result is ready
-    first = tasks[0]
-    res = _run_chunk(first)
-    tick(len(first[1]))
-    yield res
-    tasks = tasks[1:]
+    # one run here first loads the compiled code, which forked workers inherit
+    _start, rows, params, dt = tasks[0]
+    run_rows(rows[:1], params, dt)
     with ProcessPoolExecutor(max_workers=workers) as pool:
         futures = [pool.submit(_run_chunk, task) for task in tasks]
         for fut in as_completed(futures):
@@ -89,7 +87,7 @@ def montecarlo(
     chunk_size: int | None = None,
     dt: float = 0.02,
     progress: bool | None = None,
-) -> pd.DataFrame:
+) -> pandas.DataFrame:
     """Run ``n`` closed-loop gust simulations over gusts and plant uncertainty.
 
     Each run draws a gust train (amplitude, duration) and a plant (stiffness,
@@ -130,6 +128,7 @@ def montecarlo(
         run has no metrics (NaN), e.g. a plant that the nominal controller
         cannot hold at rest.
     """
+    import pandas as pd
     from tqdm.auto import tqdm
 
     p = WingParams() if params is None else params

@@ -15,7 +15,6 @@ import math
 
 import numpy as np
 
-from .. import fast
 from ..blocks import actuator, eskin, lift_inversion, observer, pi_controller, wing
 from ..blocks.actuator import ActuatorKernel
 from ..blocks.wing import WingKernel
@@ -72,6 +71,8 @@ def uncertain_loop(plant: WingParams, model: WingParams | None = None):
         ``trim_state(u0)`` is the true steady state (Newton from the model's
         trim: the estimate is biased when the two wings differ).
     """
+    from .. import fast
+
     model = plant if model is None else model
     sys = interconnect(
         [
@@ -87,7 +88,15 @@ def uncertain_loop(plant: WingParams, model: WingParams | None = None):
 
     def trim_state(u0: dict[str, float]) -> np.ndarray:
         u = [float(u0[k]) for k in sys.input_labels]
-        return fast.steady_state(fast.compile_system(sys), u, nominal.trim_state(u0), scales)
+        # the nominal loop's trim, continued from the model's parameters to the plant's
+        start = (
+            fast.compile_system(uncertain_loop(model, model)).params
+            if model is not plant
+            else None
+        )
+        return fast.steady_state(
+            fast.compile_system(sys), u, nominal.trim_state(u0), scales, start_params=start
+        )
 
     sys.wing_params = plant
     sys.trim_state = trim_state
@@ -145,6 +154,7 @@ def single_run(row, params: WingParams | None = None, dt: float = 0.02) -> dict[
         the true alpha) and ``saturation_time`` (s with the pressure command
         at a limit).
     """
+    from .. import fast
     from ..simulate import simulate
 
     model = WingParams() if params is None else params
@@ -158,6 +168,8 @@ def single_run(row, params: WingParams | None = None, dt: float = 0.02) -> dict[
 
 def _stable(program, x0, u0, scales, prm) -> bool:
     """Whether the steady state is asymptotically stable (every eigenvalue Re < 0)."""
+    from .. import fast
+
     J = fast.steady.jacobian(program, x0, u0, scales, prm)
     return bool(np.max(np.linalg.eigvals(J).real) < 0.0)
 
@@ -169,6 +181,8 @@ def run_rows(rows: list[dict], params: WingParams, dt: float = 0.02) -> list[dic
     run fails gets NaN metrics and the reason in ``error`` (empty otherwise),
     where :func:`single_run` raises.
     """
+    from .. import fast
+
     template = uncertain_loop(params, params)
     program = fast.compile_system(template)
     off = program.block_offsets
@@ -177,6 +191,7 @@ def run_rows(rows: list[dict], params: WingParams, dt: float = 0.02) -> list[dic
     guess = closed_loop(params).trim_state(
         {"F_ref": params.F_ref, "alpha": 0.0, "theta_noise": 0.0}
     )
+    start = program.params
     out = []
     for row in rows:
         plant = _plant(row, params)
@@ -194,7 +209,7 @@ def run_rows(rows: list[dict], params: WingParams, dt: float = 0.02) -> list[dic
             else closed_loop(params).trim_state(dict(zip(template.input_labels, u0, strict=True)))
         )
         try:
-            x0 = fast.steady_state(program, u0, g, scales, params=prm)
+            x0 = fast.steady_state(program, u0, g, scales, params=prm, start_params=start)
             res = fast.integrate(program, t, U, x0, _RTOL, atol, params=prm, name=template.name)
         except (OperatingPointError, SimulationError) as exc:
             # e.g. a plant the nominal controller cannot hold at rest (a limit cycle)

@@ -6,8 +6,6 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-import pandas as pd
-import scipy.special
 
 __all__ = ["DEFAULT_SPREAD", "Uncertainty", "sample"]
 
@@ -70,7 +68,7 @@ class Uncertainty:
                 raise ValueError(f"spread of {k!r} = {s!r} must be finite and >= 0")
 
 
-def sample(n: int, uncertainty: Uncertainty, params, seed: int | None = 0) -> pd.DataFrame:
+def sample(n: int, uncertainty: Uncertainty, params, seed: int | None = 0):
     """Draw ``n`` runs: one row each with the gust and the plant's parameters.
 
     Parameters
@@ -91,6 +89,9 @@ def sample(n: int, uncertainty: Uncertainty, params, seed: int | None = 0) -> pd
         Index ``run`` (0..n-1); columns ``amplitude`` (rad), ``duration`` (s),
         then one column per parameter of ``uncertainty.spread`` (its unit).
     """
+    import pandas as pd
+    import scipy.special
+
     if isinstance(n, bool) or not isinstance(n, int | np.integer) or n < 1:
         raise ValueError(f"number of runs n = {n!r} must be an integer >= 1")
     # one row of uniforms per run, drawn row by row: run i gets the same values

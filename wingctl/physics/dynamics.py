@@ -67,17 +67,26 @@ class WingModel:
         c = self.mass.coefficients
         k = range(len(c))
         self._mass_c3 = tuple(float(c[j] * j * (j - 1) * (j - 2)) for j in k if j >= 3)[::-1]
+        # the lift torque's coefficients, for the inlined arithmetic of accel()
+        self._torque = (float(params.tau_theta), float(params.tau_alpha), float(params.tau_0))
 
     def mass_scalar(self, theta: float) -> tuple[float, float, float]:
-        """(M, M', M'') at one float theta, as ``self.mass.scalar`` (kg m^2 per rad^n)."""
+        """(M, M', M'') at one float theta, as ``self.mass.scalar`` (kg m^2 per rad^n).
+
+        The three Horner recurrences run in one loop; each performs the same
+        operations in the same order as its own loop would, so the result is
+        bit for bit that of ``MassModel.scalar``.
+        """
         z = theta * theta
+        c, c1, c2 = self._mass_c, self._mass_c1, self._mass_c2
         M = Mz = Mzz = 0.0
-        for ci in self._mass_c:
-            M = M * z + ci
-        for ci in self._mass_c1:
-            Mz = Mz * z + ci
-        for ci in self._mass_c2:
-            Mzz = Mzz * z + ci
+        M = M * z + c[0]
+        M = M * z + c[1]
+        Mz = Mz * z + c1[0]
+        for a, b, d in zip(c[2:], c1[1:], c2, strict=True):
+            M = M * z + a
+            Mz = Mz * z + b
+            Mzz = Mzz * z + d
         return M, 2.0 * theta * Mz, 2.0 * Mz + 4.0 * z * Mzz
 
     def n_k_a(self, P):
@@ -105,7 +114,16 @@ class WingModel:
     def accel(self, theta, theta_dot, P, alpha):
         """Angular acceleration theta'', rad/s^2 (Eq. state)."""
         M, dM, _ = self.mass_scalar(theta)
-        return -self.generalized_force(theta, theta_dot, P, alpha, dM) / M
+        tt, ta, t0 = self._torque
+        # generalized_force() inlined: the same sum in the same order
+        N = (
+            0.5 * dM * theta_dot * theta_dot
+            + self.k * theta
+            + _horner(self._nka, P) * (theta - self.theta_nat)
+            + self.D * theta_dot
+            + (tt * theta + ta * alpha + t0)
+        )
+        return -N / M
 
     def accel_partials(self, theta, theta_dot, P, alpha):
         """theta'' and its partial derivatives.
@@ -116,8 +134,16 @@ class WingModel:
             rad/s^2, 1/s^2, 1/s, rad/(s^2 Pa), 1/s^2.
         """
         M, dM, d2M = self.mass_scalar(theta)
-        nka = self.n_k_a(P)
-        a = -self.generalized_force(theta, theta_dot, P, alpha, dM) / M
+        nka = _horner(self._nka, P)
+        tt, ta, t0 = self._torque
+        N = (
+            0.5 * dM * theta_dot * theta_dot
+            + self.k * theta
+            + nka * (theta - self.theta_nat)
+            + self.D * theta_dot
+            + (tt * theta + ta * alpha + t0)
+        )
+        a = -N / M
         dN_dth = 0.5 * d2M * theta_dot * theta_dot + self.k + nka + self.tau_theta
         dN_dthd = dM * theta_dot + self.D
         dN_dP = _horner(self._dnka, P) * (theta - self.theta_nat)

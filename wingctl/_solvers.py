@@ -54,9 +54,11 @@ def _interpolator(t: np.ndarray, U: np.ndarray):
     last = len(T) - 1
 
     def ufun(tt: float) -> list[float]:
-        i = min(max(bisect_left(T, tt), 1), last)
+        i = bisect_left(T, tt)
+        i = 1 if i < 1 else (last if i > last else i)
         d = (tt - T[i - 1]) / (T[i] - T[i - 1])
-        return [r[i - 1] * (1.0 - d) + r[i] * d for r in rows]
+        e = 1.0 - d
+        return [r[i - 1] * e + r[i] * d for r in rows]
 
     return ufun
 
@@ -80,10 +82,10 @@ def solve_flat(system, t, U, x0, t_out, kw, limits) -> ct.TimeResponseData:
 
     def rhs(tt, x):
         xl = x.tolist()
-        for v, b in zip(xl, lim, strict=True):
+        for v, b in zip(xl, lim):  # noqa: B905 (same length by construction)
             if not -b < v < b:
                 raise _Diverged(tt, xl)
-        return np.array(rhs_list(xl, ufun(tt)))
+        return rhs_list(xl, ufun(tt))  # odeint and solve_ivp take a list
 
     kw = dict(kw)
     if kw.get("method") in _IMPLICIT and "jac" not in kw and system.has_jacobian:

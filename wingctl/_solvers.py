@@ -116,7 +116,12 @@ def solve_flat(system, t, U, x0, t_out, kw, limits) -> ct.TimeResponseData:
         ui = ufun(tt)
         u[:, i] = ui
         y[:, i] = out_list(x, ui)
-    message = None if soln.success else "solve_ivp failed: " + soln.message
+    if soln.success:
+        message = None
+    elif isinstance(soln, _Solution):
+        message = soln.message
+    else:
+        message = "solve_ivp failed: " + soln.message
     return _response(system, soln.t, y, soln.y, u, soln.success, message)
 
 
@@ -153,7 +158,7 @@ def _odeint(rhs, t0, x0, t_out, kw):
     n = t_out.size
     if not ok:  # keep the output times the solver reached
         n = int(np.searchsorted(t_out, float(np.max(info["tcur"], initial=t0)), side="right"))
-    return _Solution(t_out[:n], X[:n].T, ok, info["message"])
+    return _Solution(t_out[:n], X[:n].T, ok, "LSODA failed: " + info["message"])
 
 
 class _Solution:

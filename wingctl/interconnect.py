@@ -15,6 +15,13 @@ once per call, calling the blocks' kernels (:mod:`wingctl.blocks._common`)
 directly.  If a block has no kernel, a connection sums several signals
 through non-unit gains, or the feedthrough graph has a cycle (an algebraic
 loop), the system falls back to python-control's sweep unchanged.
+
+A flat system also offers its exact Jacobian, :meth:`FlatInterconnect.jacobian`,
+assembled from the kernels' own ``jacobian`` methods through the connection
+maps, and ``linearize`` (which ``control.linearize`` calls) uses it instead of
+finite differences.  Its right-hand side and outputs are generated once as
+straight-line Python calling the kernels (:meth:`FlatInterconnect._straight_line`);
+:mod:`wingctl.fast` compiles the same loop with numba.
 """
 
 from __future__ import annotations

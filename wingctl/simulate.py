@@ -212,10 +212,12 @@ def simulate(
         Jacobian), or python-control's ``input_output_response`` for other
         systems.  True: the loop compiled with numba and integrated by an
         adaptive Radau IIA method that steps on the input grid
-        (:mod:`wingctl.fast`), 10-1000 times faster, same ``rtol``/``atol``
-        (it agrees with the normal path to ~1e-7 at the defaults); only
-        for loops of wingctl's blocks, and without ``method``, ``max_step``
-        or other solve_ivp options.
+        (:mod:`wingctl.fast`): 10 times faster on the paper's scenarios, 150
+        times with e-skin noise, with the same ``rtol``/``atol`` and an error
+        ~10 times smaller than LSODA's (``benchmarks/run.py``).  Only for
+        loops of wingctl's blocks, and without ``method``, ``max_step`` or
+        other solve_ivp options.  The first call in a fresh install compiles
+        (~20 s, cached on disk).
     **solve_ivp_kwargs
         Passed to ``solve_ivp`` (e.g. ``jac``).  A terminal divergence event is
         always added: a state beyond ``DIVERGENCE_BOUND`` times its typical

@@ -1,0 +1,31 @@
+"""`wingctl simulate` runs on the fast path; --no-fast gives the normal path's answer."""
+
+import numpy as np
+import pytest
+
+from wingctl.cli import main
+from wingctl.io import read_columns
+
+COLS = ["t", "alpha", "alpha_hat", "theta", "theta_ref", "P", "P_cmd", "F_l"]
+
+
+@pytest.mark.parametrize("mode", ["controlled", "constant-pressure"])
+def test_fast_and_normal_cli_runs_agree_with_noise(tmp_path, mode):
+    t = np.round(np.arange(0.0, 3.0 + 1e-9, 0.01), 2)
+    a = np.where(t < 1.0, 0.0, np.radians(5.0))
+    src = tmp_path / "alpha.csv"
+    rows = zip(t.tolist(), a.tolist(), strict=True)
+    src.write_text("t,alpha\n" + "".join(f"{x!r},{y!r}\n" for x, y in rows))
+    out = {}
+    for flag in ("--fast", "--no-fast"):
+        path = tmp_path / f"out{flag}.csv"
+        argv = ["simulate", "--alpha", str(src), "--mode", mode, "-o", str(path)]
+        argv += ["--noise-std", "1e-3", "--seed", "4", flag]
+        assert main(argv) == 0
+        out[flag] = read_columns(path, COLS)
+    f, n = out["--fast"], out["--no-fast"]
+    np.testing.assert_array_equal(f["t"], n["t"])
+    # LSODA's error at rtol 1e-6 on a noisy input: ~2e-7 N in F_l, ~1e-6 rad in alpha_hat
+    # (benchmarks/run.py); the fast path's is ~10 times smaller
+    assert np.abs(f["F_l"] - n["F_l"]).max() < 1e-6
+    assert np.abs(f["alpha_hat"] - n["alpha_hat"]).max() < 3e-6

@@ -212,9 +212,10 @@ def simulate(
         Jacobian), or python-control's ``input_output_response`` for other
         systems.  True: the loop compiled with numba and integrated by an
         adaptive Radau IIA method that steps on the input grid
-        (:mod:`wingctl.fast`): 10 times faster on the paper's scenarios, 150
-        times with e-skin noise, with the same ``rtol``/``atol`` and an error
-        ~10 times smaller than LSODA's (``benchmarks/run.py``).  Only for
+        (:mod:`wingctl.fast`): about 10 times faster than the normal path on
+        the paper's scenarios and 30 times with e-skin noise (60 s: 0.36 s
+        against 10 s), with the same ``rtol``/``atol`` and an error ~10 times
+        smaller than LSODA's (``benchmarks/run.py``).  Only for
         loops of wingctl's blocks, and without ``method``, ``max_step`` or
         other solve_ivp options.  The first call in a fresh install compiles
         (~20 s, cached on disk).

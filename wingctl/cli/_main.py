@@ -30,7 +30,7 @@ from ..params import WingParams
 __all__ = ["COMMANDS", "Parser", "finite", "load_params", "main"]
 
 #: Command modules, in the order ``wingctl --help`` lists them.
-COMMANDS = ("trim", "simulate", "reproduce", "analyse", "report", "config")
+COMMANDS = ("trim", "simulate", "reproduce", "analyse", "montecarlo", "report", "config")
 
 
 class UsageError(Exception):

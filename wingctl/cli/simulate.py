@@ -82,6 +82,12 @@ def register(sub) -> None:
     p.add_argument(
         "--seed", type=_seed, default=None, metavar="N", help="noise seed (integer >= 0)"
     )
+    p.add_argument(
+        "--fast",
+        action=argparse.BooleanOptionalAction,
+        default=True,
+        help="compiled fast path (default); --no-fast: LSODA on the Python kernels",
+    )
     p.add_argument("--config", metavar="FILE", help="wing configuration (TOML)")
     p.add_argument("-o", "--output", required=True, metavar="OUT.csv", help="output CSV")
     p.set_defaults(func=run)
@@ -113,7 +119,7 @@ def run(args) -> int:
     else:
         sys = constant_pressure_loop(p, P=args.pressure)
         inputs = {"alpha": alpha, "theta_noise": noise}
-    resp = simulate(sys, t, inputs, initial_state="trim")
+    resp = simulate(sys, t, inputs, initial_state="trim", fast=args.fast)
     y = dict(zip(resp.output_labels, resp.outputs, strict=True))
     if "theta_ref" not in y:
         # the uncontrolled wing has no controller: report the reference the lift

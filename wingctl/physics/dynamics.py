@@ -11,6 +11,8 @@ python-control blocks, the observer and the fast simulation path all call it.
 
 from __future__ import annotations
 
+import numpy as np
+
 from ..params import WingParams
 from .lift import lift_force, lift_torque
 from .mass import MassModel
@@ -57,6 +59,35 @@ class WingModel:
         self.D = damping(params)
         self.theta_nat = params.theta_nat
         self.tau_theta, self.tau_alpha = params.tau_theta, params.tau_alpha
+        # the mass series as Python floats: the same arithmetic as MassModel.scalar
+        # (bit for bit), four times faster than iterating over numpy scalars
+        self._mass_c = tuple(float(c) for c in self.mass._c)
+        self._mass_c1 = tuple(float(c) for c in self.mass._c1)
+        self._mass_c2 = tuple(float(c) for c in self.mass._c2)
+        c = self.mass.coefficients
+        k = range(len(c))
+        self._mass_c3 = tuple(float(c[j] * j * (j - 1) * (j - 2)) for j in k if j >= 3)[::-1]
+        # the lift torque's coefficients, for the inlined arithmetic of accel()
+        self._torque = (float(params.tau_theta), float(params.tau_alpha), float(params.tau_0))
+
+    def mass_scalar(self, theta: float) -> tuple[float, float, float]:
+        """(M, M', M'') at one float theta, as ``self.mass.scalar`` (kg m^2 per rad^n).
+
+        The three Horner recurrences run in one loop; each performs the same
+        operations in the same order as its own loop would, so the result is
+        bit for bit that of ``MassModel.scalar``.
+        """
+        z = theta * theta
+        c, c1, c2 = self._mass_c, self._mass_c1, self._mass_c2
+        M = Mz = Mzz = 0.0
+        M = M * z + c[0]
+        M = M * z + c[1]
+        Mz = Mz * z + c1[0]
+        for a, b, d in zip(c[2:], c1[1:], c2, strict=True):
+            M = M * z + a
+            Mz = Mz * z + b
+            Mzz = Mzz * z + d
+        return M, 2.0 * theta * Mz, 2.0 * Mz + 4.0 * z * Mzz
 
     def n_k_a(self, P):
         """Total tube stiffness n_tubes k_a(P), N m/rad."""
@@ -82,8 +113,17 @@ class WingModel:
 
     def accel(self, theta, theta_dot, P, alpha):
         """Angular acceleration theta'', rad/s^2 (Eq. state)."""
-        M, dM, _ = self.mass.scalar(theta)
-        return -self.generalized_force(theta, theta_dot, P, alpha, dM) / M
+        M, dM, _ = self.mass_scalar(theta)
+        tt, ta, t0 = self._torque
+        # generalized_force() inlined: the same sum in the same order
+        N = (
+            0.5 * dM * theta_dot * theta_dot
+            + self.k * theta
+            + _horner(self._nka, P) * (theta - self.theta_nat)
+            + self.D * theta_dot
+            + (tt * theta + ta * alpha + t0)
+        )
+        return -N / M
 
     def accel_partials(self, theta, theta_dot, P, alpha):
         """theta'' and its partial derivatives.
@@ -93,11 +133,52 @@ class WingModel:
         a, da_dtheta, da_dtheta_dot, da_dP, da_dalpha
             rad/s^2, 1/s^2, 1/s, rad/(s^2 Pa), 1/s^2.
         """
-        M, dM, d2M = self.mass.scalar(theta)
-        nka = self.n_k_a(P)
-        a = -self.generalized_force(theta, theta_dot, P, alpha, dM) / M
+        M, dM, d2M = self.mass_scalar(theta)
+        nka = _horner(self._nka, P)
+        tt, ta, t0 = self._torque
+        N = (
+            0.5 * dM * theta_dot * theta_dot
+            + self.k * theta
+            + nka * (theta - self.theta_nat)
+            + self.D * theta_dot
+            + (tt * theta + ta * alpha + t0)
+        )
+        a = -N / M
         dN_dth = 0.5 * d2M * theta_dot * theta_dot + self.k + nka + self.tau_theta
         dN_dthd = dM * theta_dot + self.D
         dN_dP = _horner(self._dnka, P) * (theta - self.theta_nat)
         # a = -N/M  =>  da/dtheta = -(dN/dtheta + a M')/M
         return (a, -(dN_dth + a * dM) / M, -dN_dthd / M, -dN_dP / M, -self.tau_alpha / M)
+
+    def accel_second_partials(self, theta, theta_dot, P, alpha):
+        """Partial derivatives of (da/dtheta, da/dtheta_dot, da/dalpha), exact.
+
+        Returns
+        -------
+        ndarray (3, 4)
+            Rows d(a_theta), d(a_theta_dot), d(a_alpha); columns d/dtheta,
+            d/dtheta_dot, d/dP, d/dalpha (the EKF's covariance Jacobian).
+        """
+        M, dM, d2M = self.mass_scalar(theta)
+        z = theta * theta
+        Mzz = Mzzz = 0.0
+        for ci in self._mass_c2:
+            Mzz = Mzz * z + ci
+        for ci in self._mass_c3:
+            Mzzz = Mzzz * z + ci
+        d3M = theta * (12.0 * Mzz + 8.0 * z * Mzzz)
+        a, a_th, a_thd, a_P, a_al = self.accel_partials(theta, theta_dot, P, alpha)
+        dnka = _horner(self._dnka, P)
+        thd2 = theta_dot * theta_dot
+        return np.array(
+            [
+                [
+                    -(0.5 * d3M * thd2 + 2.0 * a_th * dM + a * d2M) / M,
+                    -(d2M * theta_dot + a_thd * dM) / M,
+                    -(dnka + a_P * dM) / M,
+                    -(a_al * dM) / M,
+                ],
+                [-(d2M * theta_dot + a_thd * dM) / M, -dM / M, 0.0, 0.0],
+                [-a_al * dM / M, 0.0, 0.0, 0.0],
+            ]
+        )

@@ -119,6 +119,23 @@ def test_noise_and_dropouts_on_both_paths():
         assert np.abs(f.outputs[i] - n.outputs[i]).max() < 1e-6, label
 
 
+def test_closed_loop_dropout_mid_gust_on_both_paths():
+    # the controller feeds back theta_hat while the e-skin is silent: both paths must
+    # take the same branch and stay finite through a 0.5 s gap in the middle of a gust
+    loop = wingctl.closed_loop()
+    t = np.linspace(0.0, 8.0, 801)
+    alpha = gusts.one_minus_cosine(t, 1.0, 4.0, math.radians(5.0))
+    noise = eskin_noise(t, 0.0, dropouts=[(2.75, 3.25)])
+    inputs = {"F_ref": 0.2, "alpha": alpha, "theta_noise": noise}
+    f = wingctl.simulate(loop, t, inputs, "trim", fast=True, rtol=1e-8)
+    n = wingctl.simulate(loop, t, inputs, "trim", rtol=1e-8)
+    for label in ("F_l", "alpha_hat", "P_cmd", "theta_ref"):
+        i = loop.output_labels.index(label)
+        assert np.all(np.isfinite(f.outputs[i])), label
+        scale = 1e5 if label == "P_cmd" else 1.0  # Pa against N and rad
+        assert np.abs(f.outputs[i] - n.outputs[i]).max() < 1e-6 * scale, label
+
+
 def test_t_eval_between_samples():
     loop = wingctl.closed_loop()
     t = np.linspace(0.0, 4.0, 401)

@@ -19,7 +19,9 @@ def step_run():
 
 @pytest.fixture(scope="module")
 def gust_run():
-    return scenarios.gust_study()
+    # the paper's 10.4 deg gusts exceed the +-6.5 deg rejection range: the run must say so
+    with pytest.warns(wingctl.SaturationWarning, match="not reachable"):
+        return scenarios.gust_study()
 
 
 def test_observer_converges_within_2p5_s(obs_run):

@@ -48,7 +48,13 @@ def _response(system, t, y, x, u, success=True, message=None) -> ct.TimeResponse
 
 
 def _interpolator(t: np.ndarray, U: np.ndarray):
-    """u(t) as python-control's input_output_response computes it, on plain floats."""
+    """u(t), linear between samples, on plain floats.
+
+    As python-control's input_output_response computes it, except exactly at
+    a sample time, where the sample itself is returned.  python-control's
+    ``U[k-1] * 0 + U[k] * 1`` would turn a valid sample next to a dropped
+    (NaN) one into NaN.  The fast path reads samples the same way.
+    """
     T = t.tolist()
     rows = U.tolist()
     last = len(T) - 1
@@ -57,6 +63,10 @@ def _interpolator(t: np.ndarray, U: np.ndarray):
         i = bisect_left(T, tt)
         i = 1 if i < 1 else (last if i > last else i)
         d = (tt - T[i - 1]) / (T[i] - T[i - 1])
+        if d == 1.0:
+            return [r[i] for r in rows]
+        if d == 0.0:
+            return [r[i - 1] for r in rows]
         e = 1.0 - d
         return [r[i - 1] * e + r[i] * d for r in rows]
 

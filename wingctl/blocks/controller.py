@@ -98,10 +98,19 @@ class PIKernel(Kernel):
         return P_cmd + (self.ki / self.kt - self.kp) * e
 
     def jacobian(self, x, u):
-        """(A, B, C, D) at (x, u); on a saturation limit the saturated branch is taken."""
-        _P_cmd, v = self.command(x[0], u[0], u[1])
+        """(A, B, C, D) at (x, u); on a saturation limit the saturated branch is taken.
+
+        With the dropout fallback the error reads ``theta_hat`` (third input)
+        while ``theta_meas`` is NaN, and ``theta_meas`` otherwise.
+        """
+        _P_cmd, v = self.command(x[0], u[0], self.feedback(u))
         s = 1.0 if self.P_min < v < self.P_max else 0.0  # dP_cmd/dv
-        de = np.array([[1.0, -1.0]])
+        if not self.fallback:
+            de = np.array([[1.0, -1.0]])
+        elif u[1] != u[1]:  # dropout: the estimate is fed back
+            de = np.array([[1.0, 0.0, -1.0]])
+        else:
+            de = np.array([[1.0, -1.0, 0.0]])
         A = np.array([[self.kt * (s - 1.0)]])
         B = (self.ki + self.kt * (s - 1.0) * self.kp) * de
         return A, B, np.array([[s]]), s * self.kp * de

@@ -136,8 +136,17 @@ def _block_out(kind, x, xo, u, uo, prm, po, y, yo):
     elif kind == REFERENCE:
         y[yo] = (u[uo] - prm[po + 1] * u[uo + 1] - prm[po + 2]) / prm[po]
     elif kind == PI:
-        v = prm[po] * (u[uo] - u[uo + 1]) + x[xo]
+        v = prm[po] * (u[uo] - _pi_feedback(u, uo, prm, po)) + x[xo]
         y[yo] = _clip(v, prm[po + 3], prm[po + 4])
+
+
+@nb.njit(cache=True, inline="always")
+def _pi_feedback(u, uo, prm, po):
+    # PIKernel.feedback: theta_meas, or theta_hat (third input) while it is NaN
+    y = u[uo + 1]
+    if y != y and prm[po + 5] != 0.0:
+        return u[uo + 2]
+    return y
 
 
 @nb.njit(cache=True, inline="always")
@@ -204,9 +213,10 @@ def _block_deriv(kind, x, xo, u, uo, prm, po, dx):
         dx[xo + 7] = d7
         dx[xo + 8] = d8
     elif kind == PI:
-        v = prm[po] * (u[uo] - u[uo + 1]) + x[xo]
+        e = u[uo] - _pi_feedback(u, uo, prm, po)
+        v = prm[po] * e + x[xo]
         P_cmd = _clip(v, prm[po + 3], prm[po + 4])
-        dx[xo] = prm[po + 1] * (u[uo] - u[uo + 1]) + prm[po + 2] * (P_cmd - v)
+        dx[xo] = prm[po + 1] * e + prm[po + 2] * (P_cmd - v)
 
 
 @nb.njit(cache=True)

@@ -67,7 +67,14 @@ def _kernel_params(kernel) -> tuple[int, list[float]]:
         return L.REFERENCE, [float(p.F_theta), float(p.F_alpha), float(p.F_0)]
     if isinstance(kernel, PIKernel):
         k = kernel
-        return L.PI, [float(k.kp), float(k.ki), float(k.kt), float(k.P_min), float(k.P_max)]
+        return L.PI, [
+            float(k.kp),
+            float(k.ki),
+            float(k.kt),
+            float(k.P_min),
+            float(k.P_max),
+            1.0 if k.fallback else 0.0,
+        ]
     if type(kernel).__name__ == "_HoldKernel" and kernel.nstates == 0:
         return L.HOLD, [float(kernel.P)]
     raise FastPathError(f"no compiled form of the kernel {type(kernel).__name__}")
@@ -137,7 +144,15 @@ class Program:
 def _check_block(name, kernel, kind, prm, rng) -> None:
     """Compare the compiled block with its Python kernel at sample points."""
     nx = kernel.nstates
-    nu = {L.HOLD: 0, L.ACTUATOR: 1, L.WING: 2, L.ESKIN: 2, L.EKF: 2, L.REFERENCE: 2, L.PI: 2}[kind]
+    nu = {
+        L.HOLD: 0,
+        L.ACTUATOR: 1,
+        L.WING: 2,
+        L.ESKIN: 2,
+        L.EKF: 2,
+        L.REFERENCE: 2,
+        L.PI: 3 if getattr(kernel, "fallback", False) else 2,
+    }[kind]
     ny = {L.HOLD: 1, L.ACTUATOR: 1, L.WING: 2, L.ESKIN: 1, L.EKF: 3, L.REFERENCE: 1, L.PI: 1}[kind]
     prog = np.array([[kind, 0, nx, 0, ny, 0, nu, 0]], dtype=np.int64)
     feed = np.array([[1, i] for i in range(nu)], dtype=np.int64).reshape(-1, 2)
@@ -149,7 +164,7 @@ def _check_block(name, kernel, kind, prm, rng) -> None:
         L.ESKIN: [0.4, 1e-3],
         L.EKF: [0.45, 5e4],
         L.REFERENCE: [0.2, 0.1],
-        L.PI: [0.5, 0.45],
+        L.PI: [0.5, 0.45, 0.46][:nu],
     }.get(kind, [])
     typical_x = {
         L.ACTUATOR: [4e4],
@@ -165,7 +180,7 @@ def _check_block(name, kernel, kind, prm, rng) -> None:
     if kind in (L.EKF, L.PI, L.ESKIN) and nu:
         x, u = trials[0]
         u = u.copy()
-        u[-1 if kind == L.PI else 0] = np.nan  # a dropped e-skin sample
+        u[1 if kind == L.PI else 0] = np.nan  # a dropped e-skin sample (theta_meas)
         trials.append((x, u))
     if kind == L.PI:  # both saturation limits
         x, u = trials[1]

@@ -31,7 +31,9 @@ import os
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
+import warnings
 from bisect import bisect_left
 
 import numpy as np
@@ -39,6 +41,7 @@ from scipy.integrate import solve_ivp
 
 import wingctl
 from wingctl import gusts, scenarios
+from wingctl.errors import SaturationWarning
 from wingctl.noise import eskin_noise
 from wingctl.params import OBSERVER_TEST, STEP_TEST
 from wingctl.physics.mass import mass_series
@@ -281,45 +284,19 @@ def time_scenarios(repeat: int, quick: bool, rtol: float = 1e-6) -> list[dict]:
 
 
 # -- P5: linearisations with margins ------------------------------------------------------
-def envelope_linearisation(n: int = 100, params=None, exact: bool = True):
-    """n linearisations of the closed loop at trim points across the full-rejection alpha
-    range, with the gain and phase margins of the curvature loop at each.
+def envelope_linearisation(params=None):
+    """The 100-point linear-analysis envelope of wingctl.analysis (P5).
 
-    The trim points are continued along alpha by Newton on the compiled loop
-    (wingctl.fast.steady_state), starting from the closed-form trim at the first
-    alpha: each is the exact equilibrium (as loop.trim_state's, to 1e-8 relative),
-    without one Riccati solve per point.  The curvature loop is broken at the
-    pressure command: L(s) = C(s) G(s), with G the linearised plant (actuator,
-    wing) from P_cmd to theta and C the PI law kp + ki/s.  (A small function so
-    that wingctl.analysis can take it over.)  ``exact=False`` uses
-    python-control's finite differences instead of the loops' exact Jacobians.
+    5 lift references x 20 angles of attack across each full-rejection range: at
+    every point the trim, one linearisation of the torn loop (exact Jacobians),
+    margins at the pressure command and at the e-skin, bandwidths, gust rejection
+    and the closed-loop, observer and covariance poles.
     """
-    import control as ct
+    from wingctl.analysis import envelope
 
-    from wingctl import fast
-
-    p = wingctl.WingParams() if params is None else params
-    lo, hi = wingctl.full_rejection_range(p.F_ref, p)
-    loop = wingctl.closed_loop(p)
-    plant = wingctl.open_loop(p)
-    prog = fast.compile_system(loop)
-    scales = state_scales(loop)
-    pi = ct.tf([p.kp, p.ki], [1.0, 0.0])
-    lin_fn = ct.linearize if exact else ct.NonlinearIOSystem.linearize
-    i_plant = [loop.state_labels.index(k) for k in plant.state_labels]
-    alphas = np.linspace(lo, hi, n + 2)[1:-1]
-    x = loop.trim_state({"F_ref": p.F_ref, "alpha": float(alphas[0]), "theta_noise": 0.0})
-    out = []
-    for a in alphas:
-        u = [p.F_ref, float(a), 0.0]
-        x = fast.steady_state(prog, u, x, scales, settle=0.0)
-        lin = lin_fn(loop, x, u)
-        xp = x[i_plant]
-        G = lin_fn(plant, xp, [xp[0], float(a)])  # at rest: P_cmd = P
-        L = pi * ct.ss2tf(G[0, 0])
-        gm, pm = ct.stability_margins(L)[:2]
-        out.append((float(a), lin, gm, pm))
-    return out
+    env = envelope(wingctl.WingParams() if params is None else params)
+    assert len(env.rows) == 100
+    return env
 
 
 def _f(v, w=9, d=3):
@@ -361,6 +338,9 @@ HEADER = (
 
 
 def main(argv=None) -> int:
+    # the gust scenarios saturate by design (the paper's 10.4 deg gusts); their warnings
+    # say nothing about timing
+    warnings.simplefilter("ignore", SaturationWarning)
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--json", metavar="PATH", help="write the rows as JSON")
     ap.add_argument("--repeat", type=int, default=5, help="timed runs per scenario (median)")
@@ -382,15 +362,13 @@ def main(argv=None) -> int:
         return 0
 
     t5, _ = _median_time(envelope_linearisation, max(1, args.repeat))
-    t5_fd, _ = _median_time(lambda: envelope_linearisation(exact=False), 1)
     rows.append(
         {
-            "scenario": "P5: 100 linearisations+margins",
+            "scenario": "P5: 100-point analysis envelope",
             "wingctl_s": t5,
             "fast_s": None,
             "baseline_s": None,
             "max_dev_F_l": None,
-            "finite_difference_s": t5_fd,
         }
     )
     print_row(rows[-1])
@@ -420,11 +398,14 @@ def main(argv=None) -> int:
     scenarios.gust_study()
     scenarios.gust_sensitivity()
     t_studies = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    subprocess.run(
-        [sys.executable, "-m", "wingctl.cli", "reproduce"], check=True, capture_output=True
-    )
-    t_reproduce = time.perf_counter() - t0
+    with tempfile.TemporaryDirectory() as tmp:
+        t0 = time.perf_counter()
+        subprocess.run(
+            [sys.executable, "-m", "wingctl.cli", "report", "-o", f"{tmp}/report.pdf"],
+            check=True,
+            capture_output=True,
+        )
+        t_report = time.perf_counter() - t0
     rows.append(
         {
             "scenario": "P4: the report's studies",
@@ -432,14 +413,11 @@ def main(argv=None) -> int:
             "fast_s": None,
             "baseline_s": None,
             "max_dev_F_l": None,
-            "wingctl_reproduce_s": t_reproduce,
+            "wingctl_report_s": t_report,
         }
     )
     print_row(rows[-1])
-    print(
-        f"P5 with python-control's finite-difference linearize: {t5_fd:.3f} s; "
-        f"P4: 'wingctl reproduce' (make report today) in a fresh process: {t_reproduce:.2f} s"
-    )
+    print(f"P4: 'wingctl report' (what make report runs) in a fresh process: {t_report:.2f} s")
     _finish(rows, args.json)
     return 0
 

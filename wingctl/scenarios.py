@@ -13,12 +13,14 @@ repeated for another wing.
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
 from .blocks.observer import covariance_from_states
+from .errors import SaturationWarning
 from .gusts import PAPER_GUSTS, GustFamily, schedule
 from .loops import closed_loop, constant_pressure_loop, observer_test_loop
 from .metrics import lift_coefficient, rmse, settling_time, window_mean
@@ -333,7 +335,14 @@ def gust_sensitivity(
     -------
     dict of ndarray
         ``amplitude`` (n_a,), ``duration`` (n_d,), ``rmse_controlled``,
-        ``rmse_uncontrolled`` and ``ratio`` of shape (n_a, n_d).
+        ``rmse_uncontrolled``, ``ratio`` and ``saturation_time`` (s with the
+        pressure command at a limit) of shape (n_a, n_d).
+
+    Notes
+    -----
+    Large gusts exceed the full-rejection range by design.  The sweep does not
+    repeat each cell's :class:`~wingctl.SaturationWarning`; it tabulates
+    ``saturation_time`` instead.
     """
     p = WingParams() if params is None else params
     amplitudes = (
@@ -348,16 +357,21 @@ def gust_sensitivity(
     )
     rc = np.empty((amplitudes.size, durations.size))
     ru = np.empty_like(rc)
+    sat = np.empty_like(rc)
     for i, a in enumerate(amplitudes):
         for j, d in enumerate(durations):
             fam = family.replace(amplitude=float(a), duration=float(d))
-            run = gust_study(p, fam, dt, F_ref, fast=fast)
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", SaturationWarning)
+                run = gust_study(p, fam, dt, F_ref, fast=fast)
             rc[i, j] = run.metrics["rmse_controlled"]
             ru[i, j] = run.metrics["rmse_uncontrolled"]
+            sat[i, j] = run.metrics["saturation_time"]
     return {
         "amplitude": amplitudes,
         "duration": durations,
         "rmse_controlled": rc,
         "rmse_uncontrolled": ru,
         "ratio": rc / ru,
+        "saturation_time": sat,
     }

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import hashlib
 import math
+import warnings
 from importlib import metadata
 from typing import Any
 
@@ -16,6 +17,7 @@ import numpy as np
 
 from .. import plots, scenarios
 from ..analysis import Analyser, envelope
+from ..errors import SaturationWarning
 from ..gusts import PAPER_GUSTS
 from ..metrics import reference_chord
 from ..params import WingParams
@@ -239,6 +241,13 @@ def collect(
     figures : dict of str to matplotlib.figure.Figure
     """
     p = WingParams() if params is None else params
+    # the report shows saturation itself (sweep, gust table): no per-run warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", SaturationWarning)
+        return _collect(p, sensitivity)
+
+
+def _collect(p: WingParams, sensitivity: dict | None) -> tuple[dict[str, Any], dict[str, Any]]:
     obs = scenarios.observer_test(p)
     st = scenarios.steps(p)
     sweep = scenarios.steady_state_sweep(p)

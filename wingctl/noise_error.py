@@ -59,7 +59,8 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.linalg
 
-from .blocks.observer import Q_FLOOR, EKFKernel, _check_covariances, _guarded_q
+from .blocks.covariance import Q_FLOOR, check_covariances, guarded_q
+from .blocks.observer import EKFKernel
 from .errors import ParameterError
 from .params import WingParams
 from .physics.dynamics import WingModel
@@ -213,8 +214,8 @@ def noise_error_stats(
                 f"noise rate = {rate:g} Hz must divide the grid rate 1/dt = {1 / h:g} Hz "
                 f"(1/(rate dt) = {ratio:.6g} is not a whole number >= 1)"
             )
-    Q, R, _ = _check_covariances(p.Q if Q is None else Q, p.R if R is None else R, np.eye(3))
-    kern = EKFKernel(WingModel(p), _guarded_q(Q, Q_FLOOR, warn=False), R)
+    Q, R, _ = check_covariances(p.Q if Q is None else Q, p.R if R is None else R, np.eye(3))
+    kern = EKFKernel(WingModel(p), guarded_q(Q, Q_FLOOR, warn=False), R)
     theta, P_op = _operating_point(p, alpha, P, F_ref)
     A = kern.system_matrix(theta, 0.0, P_op, alpha)
     S = scipy.linalg.solve_continuous_are(A.T, _C.T, kern.Q, np.array([[R]]))

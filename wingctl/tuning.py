@@ -50,7 +50,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .blocks.observer import _check_covariances
+from .blocks.covariance import check_covariances
 from .errors import ParameterError
 from .noise_error import NoiseErrorStats, noise_error_stats
 from .noise_error import positive as _positive
@@ -123,7 +123,7 @@ def q_alpha_for_std(
     """
     target = _positive("alpha_std", alpha_std, "rad")
     p = WingParams() if params is None else params
-    Q0, _, _ = _check_covariances(p.Q if Q is None else Q, p.R if R is None else R, np.eye(3))
+    Q0, _, _ = check_covariances(p.Q if Q is None else Q, p.R if R is None else R, np.eye(3))
 
     def err(log_q: float) -> float:
         Qx = Q0.copy()

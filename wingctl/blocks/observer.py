@@ -30,18 +30,22 @@ every run (``CovarianceWarning`` if it is not positive).
 
 from __future__ import annotations
 
-import math
-import numbers
-import warnings
-
 import control as ct
 import numpy as np
 import scipy.linalg
 
-from ..errors import CovarianceWarning, ParameterError
 from ..params import WingParams
 from ..physics.dynamics import WingModel
 from ._common import Kernel, make_block, resolve
+from .covariance import (
+    DEFAULT_P0,
+    Q_FLOOR,
+    check_covariances,
+    covariance_from_states,
+    covariance_to_states,
+    floor_process_noise,
+    guarded_q,
+)
 
 __all__ = [
     "DEFAULT_P0",
@@ -54,25 +58,6 @@ __all__ = [
     "steady_covariance",
 ]
 
-#: Default initial covariance of [theta, theta_dot, alpha]: curvature known to
-#: 0.02 rad (the e-skin reads it), rate to 0.5 rad/s, angle of attack to
-#: 0.5 rad (about 29 deg): a wing at rest in an unknown flow.  The paper
-#: gives none.
-DEFAULT_P0 = np.diag([0.02**2, 0.5**2, 0.5**2])
-
-#: Smallest eigenvalue of the process noise Q the filter integrates (units of
-#: Q).  The Riccati flow keeps Sigma positive definite in exact arithmetic, but
-#: with a singular Q (e.g. diag(0, 0, q), or Q = 0) the steady Sigma is
-#: singular and the solver's absolute error on the covariance states (1e-12:
-#: ``wingctl.simulate``'s rtol 1e-6 times the covariance scale 1e-6) makes it
-#: indefinite (measured: eigenvalues down to -1.1e-12 in the observer test
-#: with Q = 0).  With every eigenvalue of Q at least q_floor, the smallest
-#: steady eigenvalue of Sigma is about q_floor / (2 |fast pole of A|):
-#: 8.2e-10 for the paper's wing (pole -610 rad/s), 800 times that tolerance.
-#: The paper's Q (smallest eigenvalue 1e-2) is not changed.
-Q_FLOOR = 1e-6
-
-_IU = (np.array([0, 0, 0, 1, 1, 2]), np.array([0, 1, 2, 1, 2, 2]))
 STATE_NAMES = [
     "theta_hat",
     "theta_dot_hat",
@@ -84,114 +69,6 @@ STATE_NAMES = [
     "Sigma_12",
     "Sigma_22",
 ]
-
-
-def covariance_to_states(sigma: np.ndarray) -> np.ndarray:
-    """The six unique entries of a symmetric 3x3 covariance, in state order."""
-    sigma = np.asarray(sigma, dtype=float)
-    return sigma[..., _IU[0], _IU[1]]
-
-
-def covariance_from_states(s: np.ndarray) -> np.ndarray:
-    """Rebuild the symmetric covariance(s) from six unique entries (last axis)."""
-    s = np.asarray(s, dtype=float)
-    out = np.empty((*s.shape[:-1], 3, 3))
-    out[..., _IU[0], _IU[1]] = s
-    out[..., _IU[1], _IU[0]] = s
-    return out
-
-
-def _square(name: str, value, unit: str) -> np.ndarray:
-    """A finite 3x3 matrix (or its diagonal) as float array; ParameterError otherwise."""
-    try:
-        M = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise ParameterError(
-            f"{name} must be a 3x3 matrix (or its 3 diagonal entries) in {unit}, got {value!r}"
-        ) from None
-    if M.shape == (3,):
-        M = np.diag(M)
-    if M.shape != (3, 3):
-        raise ParameterError(
-            f"{name} must be a 3x3 matrix (or its 3 diagonal entries) in {unit}, "
-            f"got shape {M.shape}"
-        )
-    if not np.all(np.isfinite(M)):
-        raise ParameterError(f"{name} must be finite, got {M.tolist()!r} {unit}")
-    scale = max(1.0, float(np.abs(M).max()))
-    if not np.allclose(M, M.T, rtol=0, atol=1e-12 * scale):
-        i, j = np.unravel_index(int(np.argmax(np.abs(M - M.T))), M.shape)
-        raise ParameterError(
-            f"{name} must be symmetric; {name}[{i},{j}] = {float(M[i, j])!r} but "
-            f"{name}[{j},{i}] = {float(M[j, i])!r}"
-        )
-    return 0.5 * (M + M.T)
-
-
-def _check_covariances(Q, R, P0) -> tuple[np.ndarray, float, np.ndarray]:
-    """Validated (Q, R, P0): Q symmetric PSD, R > 0, P0 symmetric PD (ParameterError)."""
-    Q = _square("Q", Q, "(rad^2/s, rad^2/s^3, rad^2/s)")
-    q_min = float(np.linalg.eigvalsh(Q).min())
-    if q_min < -1e-12 * max(1.0, float(np.abs(Q).max())):
-        raise ParameterError(
-            f"Q must be positive semi-definite (eigenvalues >= 0); its smallest "
-            f"eigenvalue is {q_min:.3g}"
-        )
-    if isinstance(R, bool) or not isinstance(R, numbers.Real):
-        raise ParameterError(f"R must be a real number (rad^2 s), got {R!r}")
-    R = float(R)
-    if not (math.isfinite(R) and R > 0.0):
-        raise ParameterError(f"R = {R!r} rad^2 s is outside its valid range (0, inf)")
-    P0 = _square("P0", P0, "(rad^2, rad^2/s^2, rad^2)")
-    p_min = float(np.linalg.eigvalsh(P0).min())
-    if p_min <= 0.0:
-        raise ParameterError(
-            f"P0 must be positive definite (eigenvalues > 0); its smallest eigenvalue is "
-            f"{p_min:.3g}"
-        )
-    return Q, R, P0
-
-
-def floor_process_noise(Q: np.ndarray, q_floor: float = Q_FLOOR) -> np.ndarray:
-    """Q with every eigenvalue below ``q_floor`` raised to ``q_floor`` (symmetric).
-
-    Parameters
-    ----------
-    Q : ndarray (3, 3)
-        Symmetric positive semi-definite process-noise covariance.
-    q_floor : float
-        Smallest eigenvalue kept, in Q's units (>= 0; 0 returns Q unchanged).
-
-    Returns
-    -------
-    ndarray (3, 3)
-        Q itself when all its eigenvalues are >= ``q_floor``, else
-        ``V diag(max(lambda, q_floor)) V^T``.
-    """
-    lam, V = np.linalg.eigh(Q)
-    if lam.min() >= q_floor:
-        return Q
-    out = (V * np.maximum(lam, q_floor)) @ V.T
-    return 0.5 * (out + out.T)
-
-
-def _guarded_q(Q: np.ndarray, q_floor: float, warn: bool) -> np.ndarray:
-    if isinstance(q_floor, bool) or not isinstance(q_floor, numbers.Real):
-        raise ParameterError(f"q_floor must be a real number, got {q_floor!r}")
-    if not (math.isfinite(q_floor) and q_floor >= 0.0):
-        raise ParameterError(f"q_floor = {q_floor!r} is outside its valid range [0, inf)")
-    Qf = floor_process_noise(Q, q_floor)
-    if warn and Qf is not Q:
-        lam = np.linalg.eigvalsh(Q)
-        warnings.warn(
-            f"observer Q has eigenvalue(s) {[float(f'{v:.3g}') for v in lam[lam < q_floor]]} "
-            f"below q_floor = {q_floor:g}; they are raised to q_floor so that the covariance "
-            "stays positive definite under numerical integration (pass q_floor=0 to use Q "
-            "as given)",
-            CovarianceWarning,
-            stacklevel=3,
-        )
-    return Qf
 
 
 class EKFKernel(Kernel):
@@ -322,8 +199,8 @@ def steady_covariance(
     as the observer floors it (:func:`floor_process_noise`).
     """
     p = resolve(params)
-    Q, R, _ = _check_covariances(p.Q if Q is None else Q, p.R if R is None else R, DEFAULT_P0)
-    Q = _guarded_q(Q, q_floor, warn=False)
+    Q, R, _ = check_covariances(p.Q if Q is None else Q, p.R if R is None else R, DEFAULT_P0)
+    Q = guarded_q(Q, q_floor, warn=False)
     kernel = EKFKernel(WingModel(p), Q, R)
     A = kernel.system_matrix(theta, 0.0, P, alpha)
     C = np.array([[1.0, 0.0, 0.0]])
@@ -398,10 +275,10 @@ def observer(
     (['theta_meas', 'P'], ['theta_hat', 'theta_dot_hat', 'alpha_hat'])
     """
     p = resolve(params)
-    Q, R, P0 = _check_covariances(
+    Q, R, P0 = check_covariances(
         p.Q if Q is None else Q, p.R if R is None else R, DEFAULT_P0 if P0 is None else P0
     )
-    kernel = EKFKernel(WingModel(p), _guarded_q(Q, q_floor, warn=True), R)
+    kernel = EKFKernel(WingModel(p), guarded_q(Q, q_floor, warn=True), R)
     kernel.Q_given = Q
     sys = make_block(
         kernel,

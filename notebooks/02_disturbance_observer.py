@@ -93,3 +93,58 @@ ax.set(
 )
 ax.legend()
 fig
+
+# %% [markdown]
+# ## Sensor noise: choosing R and Q₂₂ for an e-skin
+# Held white noise of standard deviation σ sampled at f_s has the spectral density σ²/f_s.
+# That is the R the filter should assume. wingctl predicts the α̂ error the noise causes
+# from the linearised filter, driven exactly as `simulate` feeds the noise (paper-notes
+# N20).
+
+# %%
+from wingctl import noise, tuning
+
+stds = np.array([1e-4, 3e-4, 1e-3, 3e-3, 1e-2])
+table = tuning.alpha_error_vs_noise(stds, 100.0, p)
+for k in table:
+    if k != "std":
+        print(k, np.round(np.degrees(table[k]), 3) if "alpha" in k else table[k])
+
+# %% [markdown]
+# The trade-off for a 1 mrad e-skin at 100 Hz: R matched to the noise, and Q₂₂ chosen for
+# the α̂ noise you accept. Less noise means a slower estimate and more lag behind a ramp.
+
+# %%
+for target in (None, 3e-3, 1e-3):
+    tun = tuning.tune_for_noise(1e-3, 100.0, p, alpha_std=target)
+    s = tun.stats
+    print(
+        f"target {target}: R = {tun.R:.1e} rad^2 s, Q22 = {tun.Q[2, 2]:.3g}, alpha_hat RMS "
+        f"{np.degrees(s.alpha_std):.3f} deg, time constant {s.time_constant:.2f} s, "
+        f"ramp lag {s.ramp_lag:.3f} s"
+    )
+
+# %% [markdown]
+# A noisy run, and a 0.5 s dropout in the middle of a gust: the filter predicts through
+# the gap and the controller feeds back the estimate, so nothing turns NaN.
+
+# %%
+tun = tuning.tune_for_noise(1e-3, 100.0, p, alpha_std=3e-3)
+loop = wingctl.closed_loop(p, **tun.as_kwargs())
+t = np.linspace(0.0, 8.0, 801)
+alpha = wingctl.gusts.one_minus_cosine(t, 1.0, 4.0, np.radians(5.0))
+v = noise.eskin_noise(t, 1e-3, seed=2, dropouts=[(2.75, 3.25)])
+r = wingctl.simulate(
+    loop, t, {"F_ref": p.F_ref, "alpha": alpha, "theta_noise": v}, "trim", fast=True
+)
+y = dict(zip(loop.output_labels, r.outputs, strict=True))
+print("finite:", all(np.isfinite(y[k]).all() for k in ("alpha_hat", "P_cmd", "F_l")))
+print(f"alpha_hat RMS error {np.degrees(np.sqrt(np.mean((y['alpha_hat'] - alpha) ** 2))):.3f} deg")
+fig = Figure(figsize=(7, 3), layout="constrained")
+ax = fig.subplots()
+ax.plot(t, np.degrees(alpha), "k", label="alpha")
+ax.plot(t, np.degrees(y["alpha_hat"]), label="alpha_hat (1 mrad noise)")
+ax.axvspan(2.75, 3.25, color="0.85", label="e-skin dropout")
+ax.set(xlabel="time (s)", ylabel="deg")
+ax.legend()
+fig

@@ -49,3 +49,19 @@ def test_bad_input_exits_2_with_one_line(argv, fragment):
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and fragment in lines[0], proc.stderr
     assert "Traceback" not in proc.stderr
+
+
+def test_closed_pipe_is_not_an_error():
+    # `wingctl ... | head`: the reader is gone before wingctl writes. Close our end of
+    # the pipe at once, so the child's write fails with EPIPE every time.
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "wingctl.cli", "config", "--show"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    proc.stdout.close()
+    err = proc.stderr.read()
+    proc.wait(timeout=60)
+    assert proc.returncode == 141, err
+    assert err == "", err

@@ -121,6 +121,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         except UsageError as exc:
             print(_one_line(exc), file=sys.stderr)
             return 2
+        except BrokenPipeError:
+            # the reader went away (e.g. `wingctl analyse --json | head`): not an error;
+            # point stdout at devnull so the interpreter's final flush stays quiet
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+            return 141
         except OSError as exc:
             print(f"wingctl: error: {_one_line(_os_message(exc))}", file=sys.stderr)
             return 2

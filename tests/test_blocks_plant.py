@@ -71,6 +71,8 @@ def test_parameters_are_not_merged_across_blocks(params):
 
 def test_simulate_input_errors():
     ol = wingctl.open_loop()
+    with pytest.raises(wingctl.WingctlError, match="missing input"):  # a SignalError
+        wingctl.simulate(ol, np.linspace(0, 1, 11), {"P_cmd": 1.0})
     t = np.linspace(0, 1, 11)
     with pytest.raises(ValueError, match=r"missing input\(s\) \['alpha'\]"):
         wingctl.simulate(ol, t, {"P_cmd": 1.0})

@@ -122,3 +122,8 @@ def test_describe_lists_units_and_ranges():
     rows = {r["name"]: r for r in WingParams.describe()}
     assert rows["L_T"]["unit"] == "m" and rows["L_T"]["range"] == "(0, inf)"
     assert rows["kp"]["source"] == "Sec. III-B"
+
+
+def test_held_pressure_must_be_inside_the_limits():
+    with pytest.raises(ParameterError, match=r"P_hold = 90000.0 Pa is outside the pressure range"):
+        WingParams(P_hold=90e3)

@@ -29,6 +29,7 @@ from .errors import (
     CovarianceWarning,
     OperatingPointError,
     SaturationWarning,
+    SignalError,
     WingctlError,
     WingctlWarning,
 )
@@ -57,6 +58,7 @@ __all__ = [
     "OperatingPointError",
     "ParameterError",
     "SaturationWarning",
+    "SignalError",
     "SimulationError",
     "TrimPoint",
     "UnreachableLiftError",

@@ -22,6 +22,7 @@ __all__ = [
     "OperatingPointError",
     "ParameterError",
     "SaturationWarning",
+    "SignalError",
     "SimulationError",
     "UnreachableLiftError",
     "WingctlError",
@@ -47,6 +48,11 @@ class UnreachableLiftError(WingctlError, ValueError):
 
 class CSVFormatError(WingctlError, ValueError):
     """A CSV file with a missing column, a bad number or a bad time axis."""
+
+
+class SignalError(WingctlError, ValueError):
+    """A malformed simulation input: unknown or missing signal, non-finite value, bad time
+    grid or initial state."""
 
 
 class BlockParamsError(WingctlError, TypeError):

@@ -18,7 +18,7 @@ import numpy as np
 
 from ._solvers import check_fast_options, raise_if_failed, solve_fast, solve_flat
 from .checks import check_inputs, check_response, guarded_response
-from .errors import SimulationError
+from .errors import SignalError, SimulationError
 
 __all__ = ["SimulationError", "simulate", "state_scales"]
 
@@ -87,12 +87,12 @@ def _input_array(system: ct.InputOutputSystem, t: np.ndarray, inputs: Any) -> np
     if isinstance(inputs, Mapping):
         unknown = [k for k in inputs if k not in labels]
         if unknown:
-            raise ValueError(
+            raise SignalError(
                 f"unknown input(s) {unknown} for {system.name!r}; its inputs are {labels}"
             )
         missing = [k for k in labels if k not in inputs and not k.endswith("_noise")]
         if missing:
-            raise ValueError(
+            raise SignalError(
                 f"missing input(s) {missing} for {system.name!r} (only *_noise "
                 "inputs default to zero)"
             )
@@ -104,7 +104,7 @@ def _input_array(system: ct.InputOutputSystem, t: np.ndarray, inputs: Any) -> np
             elif v.shape == t.shape:
                 U[i] = v
             else:
-                raise ValueError(
+                raise SignalError(
                     f"input {k!r} has shape {v.shape}; expected a scalar or "
                     f"one value per time point ({t.size})"
                 )
@@ -119,7 +119,7 @@ def _input_array(system: ct.InputOutputSystem, t: np.ndarray, inputs: Any) -> np
         allowed = np.isnan(U[i]) if k.endswith("_noise") else np.zeros(t.size, bool)
         bad = np.flatnonzero(~np.isfinite(U[i]) & ~allowed)
         if bad.size:
-            raise ValueError(
+            raise SignalError(
                 f"input {k!r} = {float(U[i, bad[0]])!r} is not finite at t = {t[bad[0]]:g} s"
             )
     return U
@@ -130,10 +130,10 @@ def _initial_state(
 ) -> np.ndarray:
     if isinstance(x0, str):
         if x0 != "trim":
-            raise ValueError(f"initial_state must be an array, a mapping or 'trim', got {x0!r}")
+            raise SignalError(f"initial_state must be an array, a mapping or 'trim', got {x0!r}")
         trim_fn = getattr(system, "trim_state", None)
         if trim_fn is None:
-            raise ValueError(
+            raise SignalError(
                 f"system {system.name!r} has no trim; 'trim' initial states "
                 "are available for the systems built by wingctl.loops"
             )
@@ -145,14 +145,14 @@ def _initial_state(
         out = np.array(default(), dtype=float) if default else np.zeros(len(labels))
         for k, v in x0.items():
             if k not in labels:
-                raise ValueError(f"unknown state {k!r} of {system.name!r}; states: {labels}")
+                raise SignalError(f"unknown state {k!r} of {system.name!r}; states: {labels}")
             out[labels.index(k)] = float(v)
         return out
     x = np.asarray(x0, dtype=float)
     if x.ndim == 0:
         return np.full(system.nstates, float(x))
     if x.shape != (system.nstates,):
-        raise ValueError(
+        raise SignalError(
             f"initial_state has shape {x.shape}; {system.name!r} has "
             f"{system.nstates} states {list(system.state_labels)}"
         )
@@ -236,8 +236,9 @@ def simulate(
     SimulationError
         If the solver fails, with its message and the time it reached, or an
         output is non-finite where no sensor dropout explains it.
-    ValueError
-        For unknown/missing inputs, non-finite inputs or a bad initial state.
+    SignalError
+        (a ValueError) for unknown/missing inputs, non-finite inputs, a bad time
+        grid or a bad initial state.
     ParameterError
         For a loop's alpha beyond pi/2 rad, a pressure command outside
         [P_min, P_max] or dropouts a controller cannot handle
@@ -263,12 +264,12 @@ def simulate(
     """
     t = np.asarray(t, dtype=float)
     if t.ndim != 1 or t.size < 2 or np.any(np.diff(t) <= 0.0) or not np.all(np.isfinite(t)):
-        raise ValueError("t must be a 1-D array of at least two strictly increasing times")
+        raise SignalError("t must be a 1-D array of at least two strictly increasing times")
     U = _input_array(system, t, inputs)
     check_inputs(system, t, U)  # wingctl.checks: alpha, pressure range, dropouts
     x0 = _initial_state(system, initial_state, t, U)
     if not np.all(np.isfinite(x0)):
-        raise ValueError(f"initial state is not finite: {x0}")
+        raise SignalError(f"initial state is not finite: {x0}")
     if atol is None:
         atol = rtol * state_scales(system)
     t_out = None if t_eval is None else np.asarray(t_eval, float)

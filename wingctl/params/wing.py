@@ -198,6 +198,11 @@ class WingParams:
             raise ParameterError(
                 f"P_max = {self.P_max!r} Pa must be greater than P_min = {self.P_min!r} Pa"
             )
+        if not self.P_min <= self.P_hold <= self.P_max:
+            raise ParameterError(
+                f"P_hold = {self.P_hold!r} Pa is outside the pressure range "
+                f"[P_min, P_max] = [{self.P_min:g}, {self.P_max:g}] Pa"
+            )
         s = np.linspace(0.0, 1.0, 201)
         if np.any(np.polyval(self.h_poly, s) <= 0.0):
             raise ParameterError(

@@ -129,3 +129,28 @@ def test_default_state_starts_the_covariance_at_P0():
     loop = wingctl.closed_loop()
     x = dict(zip(loop.state_labels, loop.default_state(), strict=True))
     assert x["observer_Sigma_22"] == pytest.approx(0.25) and x["observer_Sigma_02"] == 0.0
+
+
+def test_python_controls_own_simulation_agrees_with_wingctl_simulate():
+    # the loops are ordinary python-control systems: input_output_response on them gives
+    # what wingctl.simulate gives (which drives the same _rhs/_out through odeint)
+    loop = wingctl.closed_loop()
+    t = np.linspace(0.0, 6.0, 301)
+    alpha = np.where(t < 1.0, 0.0, 0.05)
+    U = np.vstack([np.full_like(t, 0.2), alpha, np.zeros_like(t)])
+    x0 = loop.trim_state({"F_ref": 0.2, "alpha": 0.0, "theta_noise": 0.0})
+    scales = wingctl.simulate.__globals__["state_scales"](loop)
+    ref = ct.input_output_response(
+        loop,
+        t,
+        U,
+        x0,
+        solve_ivp_method="LSODA",
+        solve_ivp_kwargs={"rtol": 1e-9, "atol": 1e-9 * scales, "max_step": 0.02},
+    )
+    ours = wingctl.simulate(loop, t, {"F_ref": 0.2, "alpha": alpha}, x0, rtol=1e-9)
+    assert ref.success
+    for label in ("F_l", "alpha_hat", "P"):
+        i = loop.output_labels.index(label)
+        scale = 1e4 if label == "P" else 1.0
+        np.testing.assert_allclose(ours.outputs[i], ref.outputs[i], atol=1e-6 * scale)

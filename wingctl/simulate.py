@@ -208,11 +208,14 @@ def simulate(
     t_eval : array_like, optional
         Output times (default ``t``).
     fast : bool
-        False (default): ``scipy.integrate.solve_ivp`` on the blocks' Python
-        kernels (for loops of :mod:`wingctl.loops`, with their exact
-        Jacobian), or python-control's ``input_output_response`` for other
-        systems.  True: the loop compiled with numba and integrated by an
-        adaptive Radau IIA method that steps on the input grid
+        False (default): for loops of :mod:`wingctl.loops`, the system's own
+        python-control right-hand side and outputs integrated by ODEPACK's LSODA
+        (``scipy.integrate.odeint``, with the loop's exact Jacobian), which
+        gives what ``ct.input_output_response`` gives on the same system
+        (tested) several times faster; for other systems,
+        ``ct.input_output_response`` itself.  True: the loop compiled with
+        numba and integrated by an adaptive Radau IIA method that steps on the
+        input grid
         (:mod:`wingctl.fast`): about 10 times faster than the normal path on
         the paper's scenarios and 30 times with e-skin noise (60 s: 0.36 s
         against 10 s), with the same ``rtol``/``atol`` and an error ~10 times

@@ -145,3 +145,20 @@ def test_cli_bad_input(argv, capsys):
     assert main(["montecarlo", *argv]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and wingctl.__name__ in err[0]
+
+
+def test_uncertain_loop_is_wired_like_closed_loop():
+    # same blocks, signals and states as wingctl.closed_loop, dropout fallback included
+    p = wingctl.WingParams()
+    a, b = uncertain_loop(p, p), wingctl.closed_loop(p)
+    assert [s.name for s in a.syslist] == [s.name for s in b.syslist]
+    assert (a.input_labels, a.output_labels, a.state_labels) == (
+        b.input_labels,
+        b.output_labels,
+        b.state_labels,
+    )
+    assert [s.input_labels for s in a.syslist] == [s.input_labels for s in b.syslist]
+    x = b.trim_state({"F_ref": 0.2, "alpha": 0.05, "theta_noise": 0.0})
+    np.testing.assert_allclose(
+        a._rhs(0.0, x, [0.2, 0.05, np.nan]), b._rhs(0.0, x, [0.2, 0.05, np.nan]), rtol=1e-14
+    )

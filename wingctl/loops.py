@@ -44,6 +44,21 @@ __all__ = [
 ]
 
 
+#: Inputs and outputs of :func:`closed_loop` (and of loops built like it).
+CLOSED_LOOP_INPUTS = ("F_ref", "alpha", "theta_noise")
+CLOSED_LOOP_OUTPUTS = (
+    "theta",
+    "F_l",
+    "alpha_hat",
+    "theta_ref",
+    "P",
+    "P_cmd",
+    "theta_hat",
+    "theta_dot_hat",
+    "theta_meas",
+)
+
+
 def _assemble(sys: ct.InterconnectedSystem, parts: dict[str, np.ndarray]) -> np.ndarray:
     """Concatenate per-block state vectors in the interconnect's order."""
     out = []
@@ -305,18 +320,8 @@ def closed_loop(
     ctrl = pi_controller(p, dropout_fallback=True)
     sys = interconnect(
         [actuator(p), wing(p), eskin(p), obs, lift_inversion(p), ctrl],
-        inputs=["F_ref", "alpha", "theta_noise"],
-        outputs=[
-            "theta",
-            "F_l",
-            "alpha_hat",
-            "theta_ref",
-            "P",
-            "P_cmd",
-            "theta_hat",
-            "theta_dot_hat",
-            "theta_meas",
-        ],
+        inputs=list(CLOSED_LOOP_INPUTS),
+        outputs=list(CLOSED_LOOP_OUTPUTS),
         name=name,
     )
 

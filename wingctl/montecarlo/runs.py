@@ -21,7 +21,7 @@ from ..blocks.wing import WingKernel
 from ..errors import OperatingPointError, SimulationError
 from ..gusts import PAPER_GUSTS
 from ..interconnect import interconnect
-from ..loops import closed_loop
+from ..loops import CLOSED_LOOP_INPUTS, CLOSED_LOOP_OUTPUTS, closed_loop
 from ..metrics import rmse
 from ..params import WingParams
 from ..physics.dynamics import WingModel
@@ -39,17 +39,6 @@ METRICS = (
     "saturation_time",
 )
 
-_OUTPUTS = [
-    "theta",
-    "F_l",
-    "alpha_hat",
-    "theta_ref",
-    "P",
-    "P_cmd",
-    "theta_hat",
-    "theta_dot_hat",
-    "theta_meas",
-]
 _RTOL = 1e-6
 
 
@@ -77,10 +66,10 @@ def uncertain_loop(plant: WingParams, model: WingParams | None = None):
     sys = interconnect(
         [
             *(actuator(plant), wing(plant), eskin(plant)),
-            *(observer(model), lift_inversion(model), pi_controller(model)),
+            *(observer(model), lift_inversion(model), pi_controller(model, dropout_fallback=True)),
         ],
-        inputs=["F_ref", "alpha", "theta_noise"],
-        outputs=_OUTPUTS,
+        inputs=list(CLOSED_LOOP_INPUTS),
+        outputs=list(CLOSED_LOOP_OUTPUTS),
         name="uncertain_loop",
     )
     nominal = closed_loop(model)

@@ -10,7 +10,6 @@ dependencies:
   - numpy>=1.26
   - scipy>=1.11
   - matplotlib>=3.8
-  - typst>=0.13           # the Python bindings (PyPI: typst)
   - numba>=0.60
   - pandas>=2.1
   - tqdm>=4.66
@@ -26,4 +25,6 @@ dependencies:
   - pypdf>=4
   - pip
   - pip:
+      # typst's Python bindings (the report compiles in-process) are taken from PyPI
+      - typst>=0.13
       - -e .

@@ -38,3 +38,17 @@ def test_every_paper_note_cites_a_test_that_exists():
     notes = (ROOT / "docs" / "paper-notes.md").read_text()
     for fname in set(re.findall(r"(test_[a-z_]+\.py)", notes)):
         assert (ROOT / "tests" / fname).exists(), fname
+
+
+def test_environment_yml_is_in_step_with_pyproject():
+    import tomllib
+
+    deps = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
+    names = [
+        re.split(r"[<>=\[ ]", d)[0].lower()
+        for d in deps["dependencies"] + deps["optional-dependencies"]["dev"]
+    ]
+    env = (ROOT / "environment.yml").read_text().lower()
+    listed = set(re.findall(r"^\s*-\s*([a-z0-9_.-]+)", env, flags=re.M))
+    for name in names:
+        assert name in listed, f"{name} is in pyproject.toml but not in environment.yml"

@@ -27,7 +27,16 @@ from collections.abc import Callable, Sequence
 from ..errors import WingctlError, WingctlWarning
 from ..params import WingParams
 
-__all__ = ["COMMANDS", "Parser", "finite", "load_params", "main"]
+__all__ = [
+    "COMMANDS",
+    "Parser",
+    "add_alpha",
+    "add_config",
+    "add_lift_ref",
+    "finite",
+    "load_params",
+    "main",
+]
 
 #: Command modules, in the order ``wingctl --help`` lists them.
 COMMANDS = ("trim", "simulate", "reproduce", "analyse", "montecarlo", "report", "config")
@@ -74,6 +83,33 @@ def finite(kind: str, positive: bool = False) -> Callable[[str], float]:
         return v
 
     return conv
+
+
+def add_lift_ref(p: argparse.ArgumentParser, required: bool = False) -> None:
+    """``--lift-ref N``: the lift reference, N (default: the configuration's F_ref)."""
+    p.add_argument(
+        "--lift-ref",
+        type=finite("--lift-ref"),
+        required=required,
+        metavar="N",
+        help="lift reference, N" + ("" if required else " (default the configuration's F_ref)"),
+    )
+
+
+def add_alpha(p: argparse.ArgumentParser) -> None:
+    """``--alpha RAD``: the angle of attack of an operating point, rad (default 0)."""
+    p.add_argument(
+        "--alpha",
+        type=finite("--alpha"),
+        default=0.0,
+        metavar="RAD",
+        help="angle of attack, rad (default 0)",
+    )
+
+
+def add_config(p: argparse.ArgumentParser, help: str = "wing configuration (TOML)") -> None:
+    """``--config FILE``: a wing configuration (TOML, see ``wingctl config --write``)."""
+    p.add_argument("--config", metavar="FILE", help=help)
 
 
 def load_params(path: str | None) -> WingParams:

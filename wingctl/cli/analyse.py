@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 import math
 
-from ._main import finite, load_params
+from ._main import add_alpha, add_config, add_lift_ref, load_params
 
 HELP_JSON = (
     "print JSON (SI units, frequencies in rad/s, margins in deg and dB; poles as "
@@ -23,20 +23,9 @@ def register(sub) -> None:
         "the bandwidths, the disturbance-rejection limits and the closed-loop, "
         "controller and observer poles.",
     )
-    p.add_argument(
-        "--lift-ref",
-        type=finite("--lift-ref"),
-        metavar="N",
-        help="lift reference, N (default the configuration's F_ref)",
-    )
-    p.add_argument(
-        "--alpha",
-        type=finite("--alpha"),
-        default=0.0,
-        metavar="RAD",
-        help="angle of attack, rad (default 0)",
-    )
-    p.add_argument("--config", metavar="FILE", help="wing configuration (TOML)")
+    add_lift_ref(p)
+    add_alpha(p)
+    add_config(p)
     p.add_argument(
         "--envelope",
         action="store_true",

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ._main import load_params
+from ._main import add_config, load_params
 
 
 def register(sub) -> None:
@@ -12,7 +12,7 @@ def register(sub) -> None:
     g = p.add_mutually_exclusive_group(required=True)
     g.add_argument("--write", metavar="FILE", help="write the paper's parameters to FILE")
     g.add_argument("--show", action="store_true", help="print every parameter with its unit")
-    p.add_argument("--config", metavar="FILE", help="configuration to show (with --show)")
+    add_config(p, "configuration to show (with --show)")
     p.add_argument("--force", action="store_true", help="overwrite FILE if it exists")
     p.set_defaults(func=run)
 

@@ -6,7 +6,7 @@ import argparse
 import json
 import math
 
-from ._main import finite, load_params
+from ._main import add_config, finite, load_params
 
 
 def _count(kind: str):
@@ -38,7 +38,7 @@ def register(sub) -> None:
         metavar="S",
         help="sample time, s (0.02)",
     )
-    p.add_argument("--config", metavar="FILE", help="nominal wing configuration (TOML)")
+    add_config(p, "nominal wing configuration (TOML)")
     p.add_argument("--json", action="store_true", help="print JSON {summary, runs}")
     p.add_argument("-o", "--output", metavar="OUT.csv", help="write every run as CSV")
     p.add_argument(

@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-from ._main import load_params
+from ._main import add_config, load_params
 
 
 def register(sub) -> None:
     p = sub.add_parser("report", help="build the PDF design report (typst, no network)")
-    p.add_argument("--config", metavar="FILE", help="wing configuration (TOML)")
+    add_config(p)
     p.add_argument(
         "-o",
         "--output",

@@ -5,12 +5,12 @@ from __future__ import annotations
 import json
 import warnings
 
-from ._main import load_params
+from ._main import add_config, load_params
 
 
 def register(sub) -> None:
     p = sub.add_parser("reproduce", help="the paper's numbers beside wingctl's")
-    p.add_argument("--config", metavar="FILE", help="wing configuration (TOML)")
+    add_config(p)
     p.add_argument(
         "--json", action="store_true", help="print a JSON list of {name, paper, wingctl, unit}"
     )

@@ -6,7 +6,7 @@ import argparse
 
 import numpy as np
 
-from ._main import finite, load_params
+from ._main import add_config, add_lift_ref, finite, load_params
 
 COLUMNS = ("t", "alpha", "alpha_hat", "theta", "theta_ref", "P", "P_cmd", "F_l")
 
@@ -42,12 +42,7 @@ def register(sub) -> None:
         metavar="FILE.csv",
         help="CSV with header t,alpha (s, rad), linearly interpolated",
     )
-    p.add_argument(
-        "--lift-ref",
-        type=finite("--lift-ref"),
-        metavar="N",
-        help="lift reference, N (default the configuration's F_ref)",
-    )
+    add_lift_ref(p)
     p.add_argument("--mode", choices=("controlled", "constant-pressure"), default="controlled")
     p.add_argument(
         "--pressure",
@@ -88,7 +83,7 @@ def register(sub) -> None:
         default=True,
         help="compiled fast path (default); --no-fast: LSODA on the Python kernels",
     )
-    p.add_argument("--config", metavar="FILE", help="wing configuration (TOML)")
+    add_config(p)
     p.add_argument("-o", "--output", required=True, metavar="OUT.csv", help="output CSV")
     p.set_defaults(func=run)
 

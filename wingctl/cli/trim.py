@@ -5,26 +5,14 @@ from __future__ import annotations
 import json
 import math
 
-from ._main import finite, load_params
+from ._main import add_alpha, add_config, add_lift_ref, load_params
 
 
 def register(sub) -> None:
     p = sub.add_parser("trim", help="steady curvature and pressure for a lift reference")
-    p.add_argument(
-        "--lift-ref",
-        type=finite("--lift-ref"),
-        required=True,
-        metavar="N",
-        help="lift reference, N",
-    )
-    p.add_argument(
-        "--alpha",
-        type=finite("--alpha"),
-        default=0.0,
-        metavar="RAD",
-        help="angle of attack, rad (default 0)",
-    )
-    p.add_argument("--config", metavar="FILE", help="wing configuration (TOML)")
+    add_lift_ref(p, required=True)
+    add_alpha(p)
+    add_config(p)
     p.add_argument("--json", action="store_true", help="print JSON {theta, P, F_l, alpha}")
     p.set_defaults(func=run)
 

@@ -253,6 +253,23 @@ def rhs(x, usys, prog, feed, prm, y, ub, dx):
 
 
 @nb.njit(cache=True)
+def fd_jacobian(x, usys, prog, feed, prm, yw, uw, f0, rel, scales, xt, ft, J):
+    """Forward-difference Jacobian J = df/dx at x, given f0 = f(x).
+
+    Column j uses the step ``rel * max(|x_j|, scales_j)``; xt, ft are work arrays.
+    """
+    n = x.shape[0]
+    for j in range(n):
+        d = rel * max(abs(x[j]), scales[j])
+        for i in range(n):
+            xt[i] = x[i]
+        xt[j] += d
+        rhs(xt, usys, prog, feed, prm, yw, uw, ft)
+        for i in range(n):
+            J[i, j] = (ft[i] - f0[i]) / d
+
+
+@nb.njit(cache=True)
 def outputs(x, usys, prog, feed, outs, prm, y, ub, out):
     """System outputs at (x, usys)."""
     _signals(x, usys, prog, feed, prm, y, ub)

@@ -28,7 +28,7 @@ import math
 import numba as nb
 import numpy as np
 
-from ._loop import outputs, rhs
+from ._loop import fd_jacobian, outputs, rhs
 
 
 def _tableau():
@@ -203,14 +203,7 @@ def integrate(tg, U, x0, rtol, atol, prog, feed, prm, ny, nu, X, max_steps, newt
             n_f += 1
             jac_fresh = not have_jac
             if not have_jac:
-                for j in range(n):
-                    d = 1.5e-8 * max(abs(y[j]), scale_typ[j])
-                    for i in range(n):
-                        xt[i] = y[i]
-                    xt[j] += d
-                    rhs(xt, uu, prog, feed, prm, yw, uw, ft)
-                    for i in range(n):
-                        J[i, j] = (ft[i] - f0[i]) / d
+                fd_jacobian(y, uu, prog, feed, prm, yw, uw, f0, 1.5e-8, scale_typ, xt, ft, J)
                 n_f += n
                 n_j += 1
                 have_jac = True

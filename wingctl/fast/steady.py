@@ -14,7 +14,7 @@ import numba as nb
 import numpy as np
 
 from ..errors import OperatingPointError
-from ._loop import rhs
+from ._loop import fd_jacobian, rhs
 from ._radau import _lu, _lu_solve
 from .program import Program
 
@@ -54,14 +54,7 @@ def _newton_nb(x, u, prog, feed, prm, n_y, n_u, scales, max_iter):
     for _ in range(max_iter):
         if norm0 == 0.0:
             return True, x, norm0
-        for j in range(n):
-            h = 1e-7 * max(abs(x[j]), scales[j])
-            for i in range(n):
-                xp[i] = x[i]
-            xp[j] += h
-            rhs(xp, u, prog, feed, prm, yw, uw, fp)
-            for i in range(n):
-                J[i, j] = (fp[i] - f[i]) / h
+        fd_jacobian(x, u, prog, feed, prm, yw, uw, f, 1e-7, scales, xp, fp, J)
         if not _lu(J, piv):
             return False, x, norm0
         for i in range(n):

@@ -33,8 +33,9 @@ from ..errors import OperatingPointError
 from ..params import WingParams
 from ..system import gust_loop, loop_model
 from ..system.compose import LoopModel
-from .controller import SampledController, controller_step, rk4_substeps
+from .controller import SampledController, controller_step
 from .sampling import Sampling
+from .step import rk4_substeps
 
 __all__ = ["OUTPUTS", "SampledLoop", "sampled_loop"]
 

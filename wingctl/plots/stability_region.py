@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numpy as np
 from matplotlib.figure import Figure
 
 from ..sampled.region import StabilityRegion, stability_region
@@ -26,12 +27,11 @@ def plot_stability_region(region: StabilityRegion | None = None, **kwargs) -> Fi
     matplotlib.figure.Figure
         Latency (ms) against slope error g: the stable band between the linear
         boundary's two ends (shaded), and each simulated step as a marker (o
-        converged, x diverged, ? undecided; filled where it agrees with the
-        linear verdict).
+        converged, x diverged, ? undecided).
     """
     reg = stability_region(**kwargs) if region is None else region
     fig, (ax,) = figure(1, 1, height=3.0, width=5.2)
-    ms = 1e3 * reg.latencies_s
+    ms = 1e3 * np.asarray(reg.latencies_s, float)
     ax.fill_between(ms, reg.scale_lo, reg.scale_hi, color=CONTROLLED, alpha=0.18, lw=0)
     ax.plot(ms, reg.scale_lo, color=CONTROLLED, lw=1.2, label="linear boundary")
     ax.plot(ms, reg.scale_hi, color=CONTROLLED, lw=1.2)

@@ -94,7 +94,7 @@ def _cov(x):
 def test_tuning_changes_without_a_rebuild(params):
     c = controller_step(params, Sampling(100.0))
     p = c.params_with(kp=2.5e5, R=4e-6)
-    a, b = c.p_slices["pi"]
+    a = c.p_slices["pi"][0]
     assert p[a] == 2.5e5 and p[c.p_slices["R"][0]] == 4e-6
     with pytest.raises(ParameterError, match="R"):
         c.params_with(R=-1.0)

@@ -267,6 +267,10 @@ class Analyser:
         Which observer the loop has: ``"default"`` (the paper's, on the
         quasi-steady wing, whatever ``params.hydro`` is) or ``"unsteady"`` (the
         observer given the wing in water); see :func:`wingctl.system.gust_loop`.
+    sensor : Block, optional
+        The e-skin (default the ideal ``wingctl.eskin(params)``), e.g.
+        ``wingctl.eskin(params, scale=1.01)``: the operating point is then the
+        steady state with that reading (:func:`wingctl.system.trim_state`).
 
     Examples
     --------
@@ -284,10 +288,26 @@ class Analyser:
         Q=None,
         R: float | None = None,
         observer: str = "default",
+        sensor=None,
     ):
         self.params = resolve(params)
-        self.loop = closed_loop(self.params, Q=Q, R=R, observer=observer)
-        self.torn = torn_loop(self.params, Q, R, observer=observer)
+        if sensor is None:
+            self.loop = closed_loop(self.params, Q=Q, R=R, observer=observer)
+            self.torn = torn_loop(self.params, Q, R, observer=observer)
+        else:
+            from ..system import gust_loop
+            from ..system.loops import CLOSED_LOOP_OUTPUTS
+
+            self.loop = gust_loop(
+                self.params,
+                sensor=sensor,
+                observer=observer,
+                Q=Q,
+                R=R,
+                outputs=list(CLOSED_LOOP_OUTPUTS),
+                name="closed_loop",
+            )
+            self.torn = torn_loop(self.params, Q, R, observer=observer, sensor=sensor)
         self._model = loop_model(self.loop)
         obs = next(s for s in self.loop.syslist if s.model.info.get("role") == "observer")
         self.observer_info = obs.model.info

@@ -6,6 +6,7 @@ import json
 import math
 
 from ._main import add_alpha, add_config, add_hydro, add_lift_ref, load_params
+from .sampling import add_sampling, sampling_from
 
 HELP_JSON = (
     "print JSON (SI units, frequencies in rad/s, margins in deg and dB; poles as "
@@ -33,6 +34,7 @@ def register(sub) -> None:
         help="sweep alpha over the full-rejection range of each of the lift references "
         "0.1, 0.15, 0.2, 0.25, 0.3 N (or --lift-ref only) and print the table",
     )
+    add_sampling(p)
     p.add_argument("--json", action="store_true", help=HELP_JSON)
     p.set_defaults(func=run)
 
@@ -48,7 +50,17 @@ def run(args) -> int:
 
     if args.envelope and args.alpha is not None:
         raise ValueError("--alpha is not used with --envelope (it sweeps alpha itself)")
-    an = Analyser(load_params(args.config, args))
+    params = load_params(args.config, args)
+    sampling = sampling_from(args, params)
+    if args.envelope and sampling is not None:
+        raise ValueError("--envelope analyses the continuous loop; not with --sample-rate")
+    scale, bias = args.eskin_scale, args.eskin_bias
+    sensor = None
+    if (scale, bias) != (1.0, 0.0):
+        from ..blocks import eskin
+
+        sensor = eskin(params, scale=scale, bias=bias)
+    an = Analyser(params, sensor=sensor)
     if args.envelope:
         refs = DEFAULT_LIFT_REFS if args.lift_ref is None else [args.lift_ref]
         env = envelope(lift_refs=refs, analyser=an)
@@ -58,13 +70,58 @@ def run(args) -> int:
         else:
             print(format_envelope(env))
         return 0
-    res = an.analyse(args.lift_ref, 0.0 if args.alpha is None else args.alpha)
+    alpha = 0.0 if args.alpha is None else args.alpha
+    res = an.analyse(args.lift_ref, alpha)
     s = res.summary()
+    sampled = None
+    if sampling is not None:
+        sampled = _sampled(params, sampling, res.op.F_ref, alpha, scale, bias)
+        s["sampled"] = sampled
     if args.json:
         print(json.dumps(s, indent=1))
         return 0
     print(_text(res, s, an.params.hydro))
+    if sampled is not None:
+        print(_sampled_text(sampled))
     return 0
+
+
+def _sampled(params, sampling, F_ref, alpha, scale, bias) -> dict:
+    """The sampled loop's stability and margins per break (JSON-ready)."""
+    import numpy as np
+
+    from ..sampled import SampledAnalyser
+
+    an = SampledAnalyser(params, sampling, check_rate=False)
+    rho = float(np.max(np.abs(an.closed_loop_poles(F_ref, alpha, scale, bias))))
+    m = an.margins(F_ref, alpha, scale, bias)
+    return {
+        "sample_rate_Hz": sampling.rate_hz,
+        "latency_s": sampling.latency_s,
+        "eskin_scale": scale,
+        "eskin_bias_rad": bias,
+        "stable": rho < 1.0,
+        "spectral_radius": rho,
+        "margins": {at: v.summary() for at, v in m.items()},
+    }
+
+
+def _sampled_text(d: dict) -> str:
+    lines = [
+        f"sampled loop at {d['sample_rate_Hz']:g} Hz, latency {1e3 * d['latency_s']:g} ms: "
+        f"{'stable' if d['stable'] else 'UNSTABLE'} (largest |z| = "
+        f"{d['spectral_radius']:.6f})"
+    ]
+    for at, m in d["margins"].items():
+        lo, hi = m["gain_range"]
+        lines.append(
+            f"  broken at {at}: gain range [{_f(lo, '.4g')}, {_f(hi, '.4g')}], phase margin "
+            f"{_f(m['phase_margin_deg'], '.2f', ' deg')}, delay margin "
+            f"{_f(None if m['delay_margin_s'] is None else 1e3 * m['delay_margin_s'], '.2f')}"
+            f" ms ({m['delay_margin_samples']} samples), disk margin alpha "
+            f"{_f(m['disk_margins']['alpha'], '.4f')}"
+        )
+    return "\n".join(lines)
 
 
 def _f(v, spec: str, unit: str = "") -> str:

@@ -10,6 +10,7 @@ import numpy as np
 from ._main import add_config, add_hydro, add_lift_ref, load_params
 from .options import OPTIONS, SEED_MAX, add_numeric, interval
 from .outputs import add_force, add_input, add_output
+from .sampling import add_sampling, describe, sampling_from
 
 COLUMNS = ("t", "alpha", "alpha_hat", "theta", "theta_ref", "P", "P_cmd", "F_l")
 #: SI unit of each output column.
@@ -88,6 +89,7 @@ def register(sub) -> None:
     )
     add_config(p)
     add_hydro(p)
+    add_sampling(p)
     add_output(
         p,
         "-o",
@@ -106,7 +108,6 @@ def run(args) -> int:
     from ..io import read_time_series, write_columns
     from ..model.lift import lift_inverse
     from ..sim import simulate
-    from ..system import closed_loop, constant_pressure_loop
 
     if args.noise_rate is not None and args.noise_std == 0:
         raise ValueError("--noise-rate needs --noise-std > 0")
@@ -119,13 +120,25 @@ def run(args) -> int:
     F_ref = p.F_ref if args.lift_ref is None else args.lift_ref
     seed = args.seed if args.seed is not None else secrets.randbelow(SEED_MAX + 1)
     noise = eskin_noise(t, args.noise_std, rate=args.noise_rate, seed=seed, dropouts=args.dropout)
-    if args.mode == "controlled":
-        sys = closed_loop(p)
-        inputs = {"F_ref": F_ref, "alpha": alpha, "theta_noise": noise}
+    sampling = sampling_from(args, p)
+    scale, bias = args.eskin_scale, args.eskin_bias
+    if sampling is not None:
+        if args.mode != "controlled":
+            raise ValueError(
+                "--sample-rate runs the controlled loop; not with --mode constant-pressure"
+            )
+        from ..sampled import simulate_sampled
+
+        resp = simulate_sampled(
+            p, sampling, t, alpha, F_ref, eskin_scale=scale, eskin_bias=bias, noise=noise
+        )
+        t, alpha = resp.time, resp.signal("alpha")
     else:
-        sys = constant_pressure_loop(p, P=args.pressure)
+        sys = _continuous_loop(p, args, scale, bias)
         inputs = {"alpha": alpha, "theta_noise": noise}
-    resp = simulate(sys, t, inputs, initial_state="trim", solver=args.solver)
+        if args.mode == "controlled":
+            inputs["F_ref"] = F_ref
+        resp = simulate(sys, t, inputs, initial_state="trim", solver=args.solver)
     y = dict(zip(resp.output_labels, resp.outputs, strict=True))
     if "theta_ref" not in y:
         # the uncontrolled wing has no controller: report the reference the lift
@@ -133,8 +146,40 @@ def run(args) -> int:
         y["theta_ref"] = lift_inverse(F_ref, y["alpha_hat"], p)
     cols = {"t": t, "alpha": alpha}
     cols.update({k: np.asarray(y[k]) for k in COLUMNS[2:]})
-    write_columns(args.output, cols, provenance=_provenance(args, p, F_ref, seed))
+    rec = _provenance(args, p, F_ref, seed)
+    rec.update(describe(args, sampling))
+    if sampling is not None:
+        rec["title"] = (
+            "wingctl simulate output (sampled loop): one row per sample instant, SI units, "
+            "angles in rad"
+        )
+    write_columns(args.output, cols, provenance=rec)
     return 0
+
+
+def _continuous_loop(p, args, scale: float, bias: float):
+    """The continuous loop of the mode, with the e-skin of the options (the default loops
+    unchanged for the ideal e-skin)."""
+    from ..blocks import eskin, pressure_hold
+    from ..system import closed_loop, constant_pressure_loop, gust_loop
+    from ..system.loops import _UNCONTROLLED_OUTPUTS, CLOSED_LOOP_OUTPUTS
+
+    ideal = scale == 1.0 and bias == 0.0
+    if args.mode == "controlled":
+        if ideal:
+            return closed_loop(p)
+        sensor = eskin(p, scale=scale, bias=bias)
+        return gust_loop(p, sensor=sensor, outputs=list(CLOSED_LOOP_OUTPUTS), name="closed_loop")
+    if ideal:
+        return constant_pressure_loop(p, P=args.pressure)
+    held = pressure_hold(p.P_hold if args.pressure is None else args.pressure, p)
+    return gust_loop(
+        p,
+        sensor=eskin(p, scale=scale, bias=bias),
+        controller=held,
+        outputs=list(_UNCONTROLLED_OUTPUTS),
+        name="constant_pressure",
+    )
 
 
 def _provenance(args, p, F_ref: float, seed: int) -> dict:

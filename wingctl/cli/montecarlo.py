@@ -9,6 +9,7 @@ import math
 from ._main import add_config, add_hydro, load_params
 from .options import add_numeric
 from .outputs import add_force, add_output
+from .sampling import add_sampling, sampling_from
 
 
 def register(sub) -> None:
@@ -21,6 +22,7 @@ def register(sub) -> None:
     add_numeric(p, "--dt", default=0.02)
     add_config(p, "nominal wing configuration, TOML")
     add_hydro(p)
+    add_sampling(p)
     p.add_argument(
         "--from-calibration",
         action="append",
@@ -132,16 +134,12 @@ def _client(address: str):
         ) from None
 
 
-def run(args) -> int:
+def _continuous(args, p, spec, eskin):
     from ..studies.montecarlo import montecarlo
 
-    p = load_params(args.config, args)
-    spec = None
-    if args.from_calibration:
-        spec, p = _calibrated(args, p)
     client = _client(args.scheduler) if args.scheduler else None
     try:
-        df = montecarlo(
+        return montecarlo(
             args.n,
             params=p,
             uncertainty=spec,
@@ -151,10 +149,43 @@ def run(args) -> int:
             progress=args.progress,
             backend="dask" if client is not None else "local",
             client=client,
+            eskin=eskin,
         )
     finally:
         if client is not None:
             client.close()
+
+
+def run(args) -> int:
+    p = load_params(args.config, args)
+    spec = None
+    if args.from_calibration:
+        spec, p = _calibrated(args, p)
+    sampling = sampling_from(args, p)
+    eskin = (args.eskin_scale, args.eskin_bias)
+    if eskin == (1.0, 0.0):
+        eskin = None
+    if sampling is not None:
+        if args.scheduler or args.workers not in (None, 1):
+            raise ValueError(
+                "--sample-rate runs the sampled loop in this process: no --scheduler or "
+                "--workers"
+            )
+        from ..sampled.montecarlo import sampled_montecarlo
+
+        g, b = eskin or (1.0, 0.0)
+        df = sampled_montecarlo(
+            args.n,
+            sampling,
+            params=p,
+            uncertainty=spec,
+            seed=args.seed,
+            dt=args.dt,
+            eskin_scale=g,
+            eskin_bias=b,
+        )
+    else:
+        df = _continuous(args, p, spec, eskin)
     if args.output:
         from ..files import atomic_write
 
@@ -171,6 +202,8 @@ def run(args) -> int:
             out["calibrated"] = {**spec.calibrated.to_dict(), "refused": df.attrs.get("refused")}
         print(json.dumps(out))
         return 0
+    if sampling is not None:
+        print(f"sampled loop: {sampling.describe()}")
     print(
         f"{summary['runs']} runs of {p.name!r} (seed {args.seed}): "
         f"{summary['failed']} without a steady state, {summary['unstable']} unstable at rest"

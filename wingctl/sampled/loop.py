@@ -128,13 +128,27 @@ class SampledLoop:
             np.full(self.sampling.queue_length, 1e4),
         ]
 
-    def plant_params(self, scale: float = 1.0, bias: float = 0.0) -> np.ndarray:
+    def plant_params(
+        self, scale: float = 1.0, bias: float = 0.0, plant: WingParams | None = None
+    ) -> np.ndarray:
         """The plant's parameters with e-skin scale g (dimensionless, (0, 10]) and bias b
-        (rad, [-pi/2, pi/2]), checked as :func:`wingctl.eskin` checks them."""
+        (rad, [-pi/2, pi/2]), checked as :func:`wingctl.eskin` checks them; ``plant``: a
+        real wing other than the design's (its actuator and wing parameters, as the Monte
+        Carlo study's plants; same ``hydro``)."""
         from ..blocks.eskin import eskin_model
 
         eskin_model(self.params, scale=scale, bias=bias)  # validation only
-        pp = self.pp.copy()
+        lm = self.plant_model
+        if plant is None:
+            pp = self.pp.copy()
+        else:
+            pp = lm.params_for(
+                {
+                    n: bm.values_for(plant)
+                    for n, bm in zip(lm.names, lm.blocks, strict=True)
+                    if bm.values_from is not None
+                }
+            )
         a, _ = self._eskin_slice
         pp[a : a + 2] = [scale, bias]
         return pp

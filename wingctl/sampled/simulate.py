@@ -80,6 +80,7 @@ def simulate_sampled(
     loop: SampledLoop | None = None,
     controller_params: np.ndarray | None = None,
     check_rate: bool = True,
+    plant: WingParams | None = None,
 ) -> Response:
     """Simulate the sampled, delayed, possibly miscalibrated loop (module notes).
 
@@ -111,6 +112,9 @@ def simulate_sampled(
         The controller's parameter vector (``SampledController.params_with``).
     check_rate : bool
         Refuse a rate below :func:`~wingctl.sampled.min_sample_rate`.
+    plant : WingParams, optional
+        The real wing when it differs from the design's (same ``hydro``): its
+        actuator and wing parameters drive the plant, ``params`` the controller.
 
     Returns
     -------
@@ -147,7 +151,7 @@ def simulate_sampled(
             raise SignalError(f"noise has shape {nv.shape}; expected one value per t")
         nz = nv[np.clip(np.searchsorted(t, tk + 1e-12 * sampling.period_s, "right") - 1, 0, None)]
     valid = np.isfinite(nz).astype(float)
-    pp = loop.plant_params(eskin_scale, eskin_bias)
+    pp = loop.plant_params(eskin_scale, eskin_bias, plant)
     pc = loop.controller.p if controller_params is None else np.asarray(controller_params, float)
     if isinstance(x0, str):
         if x0 != "trim":

@@ -104,6 +104,7 @@ def montecarlo(
     chunk_size: int | None = None,
     dt: float = 0.02,
     progress: bool | None = None,
+    eskin: tuple[float, float] | None = None,
 ) -> pandas.DataFrame:
     """Run ``n`` closed-loop gust simulations over gusts and plant uncertainty.
 
@@ -136,6 +137,9 @@ def montecarlo(
         Sample time of inputs and outputs, s.
     progress : bool, optional
         Show a tqdm progress bar on stderr (default: when stderr is a terminal).
+    eskin : (float, float), optional
+        Every run's e-skin reading ``g theta + b``: (scale g, bias b rad), where the
+        uncertainty does not draw it (adds the ``eskin_scale``, ``eskin_bias`` columns).
 
     Returns
     -------
@@ -162,6 +166,10 @@ def montecarlo(
     if not (dt > 0):
         raise ValueError(f"dt = {dt!r} s must be > 0")
     df = sample(n, spec, p, seed)
+    if eskin is not None:
+        for col, v in zip(("eskin_scale", "eskin_bias"), eskin, strict=True):
+            if col not in df:
+                df[col] = float(v)
     rows = df.to_dict("records")
     if chunk_size is None:
         chunk_size = max(1, min(50, -(-n // (8 * workers))))

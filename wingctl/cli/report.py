@@ -7,6 +7,7 @@ import os
 from ._main import add_config, add_hydro, load_params
 from .options import add_numeric
 from .outputs import add_force, add_input, add_output
+from .sampling import add_sampling, sampling_from
 
 
 def _default_output():
@@ -66,6 +67,7 @@ def register(sub) -> None:
         default=1,
         what="the page --png writes (1 the title page, 2 the executive summary)",
     )
+    add_sampling(p)
     add_force(p)
     p.set_defaults(func=run)
 
@@ -82,6 +84,7 @@ def run(args) -> int:
     params = load_params(args.config, args)
     spec = DesignSpec.from_toml(args.config) if args.config else None
     entries = calibration_from_toml(args.config) if args.config else {}
+    sampling = sampling_from(args, params)
     every_page = bool(args.png) and "{page}" in args.png
     pdf = temporary_path(args.output)
     png = args.png if every_page else (args.png and temporary_path(args.png))
@@ -95,6 +98,8 @@ def run(args) -> int:
             png_page=args.png_page,
             calibration=args.calibration,
             calibration_entries=entries,
+            sampling=sampling,
+            eskin=(args.eskin_scale, args.eskin_bias),
         )
         if png and not every_page:
             os.replace(png, os.path.realpath(args.png))

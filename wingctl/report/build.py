@@ -77,6 +77,8 @@ def build_report(
     montecarlo_runs: int = MONTECARLO_RUNS,
     calibration=(),
     calibration_entries: dict | None = None,
+    sampling=None,
+    eskin: tuple[float, float] = (1.0, 0.0),
 ) -> Path:
     """Write the PDF design report of one wing.
 
@@ -110,6 +112,9 @@ def build_report(
         plant uncertainty.
     calibration_entries : dict, optional
         The configuration's ``[calibration]`` table.
+    sampling, eskin : optional
+        The digital implementation and e-skin reading to judge (passed to the
+        sections' :class:`~wingctl.report.context.ReportContext`).
 
     Returns
     -------
@@ -133,6 +138,8 @@ def build_report(
         montecarlo_runs=montecarlo_runs,
         calibration=calibration,
         calibration_entries=calibration_entries,
+        sampling=sampling,
+        eskin=eskin,
     )
     pdf = render(data, figures, png=png, png_page=png_page, png_ppi=png_ppi)
     out.parent.mkdir(parents=True, exist_ok=True)

@@ -58,6 +58,8 @@ def collect(
     montecarlo_runs: int = MONTECARLO_RUNS,
     calibration=(),
     calibration_entries: dict | None = None,
+    sampling=None,
+    eskin: tuple[float, float] = (1.0, 0.0),
 ) -> tuple[dict[str, Any], dict[str, Any]]:
     """Run every study of the report for one wing.
 
@@ -77,6 +79,9 @@ def collect(
         Calibration results of this wing (``wingctl calibrate --json``).
     calibration_entries : dict, optional
         The configuration's ``[calibration]`` table.
+    sampling, eskin : optional
+        The digital implementation and e-skin reading to judge (see
+        :class:`~wingctl.report.context.ReportContext`).
 
     Returns
     -------
@@ -97,6 +102,8 @@ def collect(
         sections=sections,
         calibration=calibration,
         calibration_entries=calibration_entries,
+        sampling=sampling,
+        eskin=eskin,
     )
     data: dict[str, Any] = {
         "name": p.name,

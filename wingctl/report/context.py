@@ -84,6 +84,11 @@ class ReportContext:
         the paper's Table I), and the plant uncertainty is their covariance.
     calibration_entries : dict, optional
         The configuration's ``[calibration]`` table (what was fitted, with SEs).
+    sampling : wingctl.sampled.Sampling, optional
+        The digital implementation to judge (``wingctl report --sample-rate``); None:
+        the continuous loop.  Kept for the sections (:attr:`sampling`).
+    eskin : (float, float)
+        The e-skin reading's scale g and bias b (rad) to judge; ``(1, 0)``: ideal.
     """
 
     def __init__(
@@ -97,6 +102,8 @@ class ReportContext:
         sections=(),
         calibration=(),
         calibration_entries: dict | None = None,
+        sampling=None,
+        eskin: tuple[float, float] = (1.0, 0.0),
     ) -> None:
         self.params = params
         self.spec = DesignSpec() if spec is None else spec
@@ -113,6 +120,8 @@ class ReportContext:
         self.calibration_files = tuple(Path(c) for c in calibration)
         self.calibration_results = _read_results(self.calibration_files)
         self.calibration_entries = dict(calibration_entries or {})
+        self.sampling = sampling
+        self.eskin = (float(eskin[0]), float(eskin[1]))
 
     def shared(self, key: str, factory: Callable[[], Any]) -> Any:
         """A result shared between sections: ``factory()`` the first time, then kept."""

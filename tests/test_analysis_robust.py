@@ -192,7 +192,10 @@ def test_tustin_discretisation_keeps_every_margin_on_the_warped_axis(paper_loops
     L = paper_loops[at]
     c, d = break_margins(L, at), break_margins(ct.c2d(L, dt, "tustin"), at)
     assert d.dt == dt and d.stable == c.stable
-    np.testing.assert_allclose(d.gain_range, c.gain_range, rtol=1e-6)
+    # A lower end of 0 (no lower limit: the loop keeps an integrator at DC) comes back from
+    # the discretisation as O(1e-10): c2d rounds the pole at z = 1 by O(eps * cond), which
+    # leaves a finite DC gain of ~1e9 and a critical gain of its reciprocal (-190 dB).
+    np.testing.assert_allclose(d.gain_range, c.gain_range, rtol=1e-6, atol=1e-8)
     assert d.phase_margin_deg == pytest.approx(c.phase_margin_deg, rel=1e-6)
     assert d.crossover_rad_s == pytest.approx(
         2 / dt * math.atan(c.crossover_rad_s * dt / 2), rel=1e-6

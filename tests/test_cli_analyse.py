@@ -79,3 +79,42 @@ def test_unreachable_operating_point_exits_2_with_one_line(argv, fragment):
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and fragment in lines[0], proc.stderr
     assert "Traceback" not in proc.stderr
+
+
+def test_analyse_json_has_the_robustness_keys_at_every_break(capsys):
+    """Issue 12's keys: per break disk margins, gain range and delay margin, the stability
+    verdict and the sensor budget; the e-skin numbers are the paper design's fragility (L4):
+    a delay margin of about 14 ms and a lower gain limit near 0.95 (the static divergence
+    1/(1 + a_alpha F_theta/F_alpha), which the budget computes independently)."""
+    assert main(["analyse", "--lift-ref", "0.2", "--alpha", "0", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    breaks = {"P_cmd", "theta_meas", "P_meas"}
+    assert (
+        set(out["disk_margins"]) == set(out["gain_range"]) == set(out["delay_margin_s"]) == breaks
+    )
+    assert out["stable"] is True
+    for at in breaks:
+        d = out["disk_margins"][at]
+        assert 0 < d["alpha"] < 2 and 0 < d["phase_deg"] < 90
+        lo, hi = d["gain_range"]
+        # the disk's gain interval lies inside the classic one (a disk is a subset of the
+        # gain-only perturbations), and both contain the nominal gain 1
+        g_lo, g_hi = out["gain_range"][at]
+        assert g_lo <= lo < 1 < hi <= (math.inf if g_hi is None else g_hi)
+        assert out["delay_margin_s"][at] > 0
+    sb = out["sensor_budget"]
+    assert out["gain_range"]["theta_meas"][0] == pytest.approx(sb["dc_gain_limit"], rel=1e-6)
+    assert 0.94 < out["gain_range"]["theta_meas"][0] < 0.96
+    assert 0.012 < out["delay_margin_s"]["theta_meas"] < 0.016
+    assert sb["scale_range"][0] < 1 < sb["scale_range"][1]
+    assert sb["bias_range_rad"][0] < 0 < sb["bias_range_rad"][1]
+    assert sb["lift_error_per_mrad_N"] < 0 and sb["lift_error_per_percent_scale_N"] < 0
+    json.dumps(out, allow_nan=False)
+
+
+def test_analyse_text_reports_the_robustness_of_each_break(capsys):
+    assert main(["analyse"]) == 0
+    out = capsys.readouterr().out
+    assert "robustness at each break (closed loop stable):" in out
+    assert "e-skin measurement   gain range [0.9505, 2.168], delay margin 0.01386 s" in out
+    assert "mN per mrad of bias" in out

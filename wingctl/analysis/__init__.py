@@ -14,6 +14,8 @@
 - :mod:`.robust`: gain range, phase, delay and disk margins of a loop broken
   at one point (continuous or discrete), on :mod:`.boundary` (exact
   stability-boundary algebra) and :mod:`.disk` (certified disk margin);
+- :mod:`.robustness_keys`: those margins at every break and the e-skin budget,
+  as ``wingctl analyse --json`` reports them.
 - :mod:`.sensor_statics` and :mod:`.sensor_budget`: the loop at rest with a
   miscalibrated e-skin, the scale and bias budget and its lift cost.
 """
@@ -45,6 +47,7 @@ from .point import (
     observer_error_dynamics,
 )
 from .robust import BreakMargins, break_margins
+from .robustness_keys import robustness_summary
 from .sensor_budget import SensorBudget, sensor_budget
 from .sensor_statics import SensorSteadyState, sensor_steady_state
 
@@ -82,6 +85,7 @@ __all__ = [
     "operating_point",
     "rejection",
     "select",
+    "robustness_summary",
     "sensor_budget",
     "sensor_steady_state",
     "torn_loop",

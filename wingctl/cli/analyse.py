@@ -45,6 +45,7 @@ def _null(v):
 
 def run(args) -> int:
     from ..analysis import DEFAULT_LIFT_REFS, Analyser, envelope, format_envelope
+    from ..analysis.robustness_keys import robustness_summary
 
     if args.envelope and args.alpha is not None:
         raise ValueError("--alpha is not used with --envelope (it sweeps alpha itself)")
@@ -60,6 +61,7 @@ def run(args) -> int:
         return 0
     res = an.analyse(args.lift_ref, 0.0 if args.alpha is None else args.alpha)
     s = res.summary()
+    s.update(robustness_summary(res, an.params))
     if args.json:
         print(json.dumps(s, indent=1))
         return 0
@@ -72,6 +74,8 @@ def _f(v, spec: str, unit: str = "") -> str:
 
 
 def _text(res, s: dict, hydro: str = "quasi-steady") -> str:
+    from ..analysis.break_sweep import ANALYSED_BREAKS
+
     op = res.op
     mT = res.margins_theta
     lines = (
@@ -111,7 +115,29 @@ def _text(res, s: dict, hydro: str = "quasi-steady") -> str:
         "  observer      " + _poles(res.observer_poles),
         "  covariance    " + _poles(res.covariance_poles),
         f"  least damped  zeta = {s['min_damping']:.3f}",
+        "robustness at each break (closed loop "
+        + ("stable" if s["stable"] else "UNSTABLE")
+        + "):",
     ]
+    for at, what in ANALYSED_BREAKS.items():
+        lo, hi = s["gain_range"][at]
+        d = s["disk_margins"][at]
+        lines.append(
+            f"  {what:<20} gain range [{_f(lo, '.4g')}, {_f(hi, '.4g')}], "
+            f"delay margin {_f(s['delay_margin_s'][at], '.4g', ' s')}, "
+            f"disk margin {_f(d['alpha'], '.3f')} ({_f(d['phase_deg'], '.1f', ' deg')})"
+        )
+    sb = s["sensor_budget"]
+    if sb is None:
+        lines.append(f"  e-skin error budget: not defined here ({s['sensor_budget_note']})")
+    else:
+        lines += [
+            f"  e-skin error budget: scale in [{sb['scale_range'][0]:.4f}, "
+            f"{sb['scale_range'][1]:.4f}], bias in [{sb['bias_range_rad'][0] * 1e3:.2f}, "
+            f"{sb['bias_range_rad'][1] * 1e3:.2f}] mrad",
+            f"  steady lift error {sb['lift_error_per_mrad_N'] * 1e3:.1f} mN per mrad of bias, "
+            f"{sb['lift_error_per_percent_scale_N'] * 1e3:.1f} mN per percent of scale",
+        ]
     return "\n".join(lines)
 
 

@@ -27,7 +27,6 @@ compiled path both apply this rule at their boundary.
 from __future__ import annotations
 
 import math
-import threading
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -39,6 +38,8 @@ import numpy as np
 
 from ..errors import BlockParamsError
 from ..params import WingParams
+from .evaluator import Evaluator
+from .signals import Finding, Names, Signal, Symbols, flatten_params
 
 __all__ = [
     "Block",
@@ -48,106 +49,6 @@ __all__ = [
     "define",
     "resolve",
 ]
-
-
-@dataclass(frozen=True)
-class Signal:
-    """A named signal or state of a block.
-
-    Attributes
-    ----------
-    name : str
-        The name, as in the paper's diagram (``theta``, ``alpha_hat``, ``P_cmd``).
-    unit : str
-        SI unit.
-    doc : str
-        One line of meaning.
-    scale : float
-        Typical magnitude, in ``unit`` (sets absolute tolerances: ``atol = rtol * scale``).
-    may_drop : bool
-        For inputs: NaN is allowed and means a dropped sample (see the module notes).
-    bounds : (float, float) or None
-        For inputs: the valid range, in ``unit``; a loop input outside it is refused
-        before a simulation starts (:func:`wingctl.sim.checks.check_inputs`).
-    bounds_text : str
-        How that error names the range (default ``the valid range [lo, hi] unit``).
-    bounds_note : str
-        Appended to that error (why the range, or what the value probably meant).
-    """
-
-    name: str
-    unit: str
-    doc: str = ""
-    scale: float = 1.0
-    may_drop: bool = False
-    bounds: tuple[float, float] | None = None
-    bounds_text: str = ""
-    bounds_note: str = ""
-
-
-@dataclass(frozen=True)
-class Finding:
-    """What a block's run check found: a warning or an error about one run.
-
-    Attributes
-    ----------
-    kind : {"warning", "error"}
-        An error makes :func:`wingctl.simulate` raise, a warning is issued.
-    category : type
-        The warning or exception class to raise.
-    message : str
-        One line, naming the quantity and the time.
-    data : dict
-        Details kept on the response (e.g. ``{"saturation": SaturationReport}``).
-    """
-
-    kind: str
-    category: type
-    message: str
-    data: dict = field(default_factory=dict)
-
-
-class _Names:
-    """Attribute and item access to named symbols (``v.x.theta`` or ``v.x["theta"]``)."""
-
-    def __init__(self, table: Mapping[str, Any]) -> None:
-        object.__setattr__(self, "_t", dict(table))
-
-    def __getattr__(self, name: str):
-        try:
-            return self._t[name]
-        except KeyError:
-            raise AttributeError(f"no symbol {name!r}; known: {sorted(self._t)}") from None
-
-    def __getitem__(self, name: str):
-        return self._t[name]
-
-    def __contains__(self, name: str) -> bool:
-        return name in self._t
-
-
-@dataclass(frozen=True)
-class Symbols:
-    """The symbols handed to a block's equations: states ``x``, inputs ``u``,
-    masks ``valid`` (of the ``may_drop`` inputs) and parameters ``p``."""
-
-    x: _Names
-    u: _Names
-    valid: _Names
-    p: _Names
-
-
-def _flatten_params(params: Mapping[str, Any]) -> tuple[list[tuple[str, int, int]], np.ndarray]:
-    """Named parameters (scalars or 1-D arrays) as slices of one float vector."""
-    slices, values, k = [], [], 0
-    for name, v in params.items():
-        a = np.atleast_1d(np.asarray(v, dtype=float)).ravel()
-        if not np.all(np.isfinite(a)):
-            raise ValueError(f"parameter {name!r} = {v!r} is not finite")
-        slices.append((name, k, k + a.size))
-        values.append(a)
-        k += a.size
-    return slices, (np.concatenate(values) if values else np.zeros(0))
 
 
 @dataclass(frozen=True, eq=False)
@@ -257,7 +158,7 @@ class BlockModel:
             raise ValueError(f"block {self.name!r} cannot change its parameters")
         v = self.values_from(params)
         if isinstance(v, Mapping):
-            v = _flatten_params(v)[1]
+            v = flatten_params(v)[1]
         v = np.asarray(v, dtype=float).ravel()
         if v.shape != self.param_values.shape:
             raise ValueError(
@@ -346,7 +247,7 @@ def define(
         for s in sigs:
             if not (math.isfinite(s.scale) and s.scale > 0):
                 raise ValueError(f"block {name!r}: {kind} {s.name!r} scale must be > 0")
-    slices, values = _flatten_params(params or {})
+    slices, values = flatten_params(params or {})
     x = ca.SX.sym("x", len(states))
     u = ca.SX.sym("u", len(inputs))
     drop = [s.name for s in inputs if s.may_drop]
@@ -354,10 +255,10 @@ def define(
     p = ca.SX.sym("p", values.size)
     ptab = {n: (p[a] if b - a == 1 else p[a:b]) for n, a, b in slices}
     v = Symbols(
-        x=_Names({s.name: x[i] for i, s in enumerate(states)}),
-        u=_Names({s.name: u[i] for i, s in enumerate(inputs)}),
-        valid=_Names({n: m[i] for i, n in enumerate(drop)}),
-        p=_Names(ptab),
+        x=Names({s.name: x[i] for i, s in enumerate(states)}),
+        u=Names({s.name: u[i] for i, s in enumerate(inputs)}),
+        valid=Names({n: m[i] for i, n in enumerate(drop)}),
+        p=Names(ptab),
     )
     dx_map, y_map = equations(v)
     missing = [s.name for s in states if s.name not in dx_map] + [
@@ -427,32 +328,6 @@ def _reject_params(name: str, prm) -> None:
         )
 
 
-class _Evaluator:
-    """Fast numeric evaluation of a block's ``(dx, y)`` through CasADi's buffer interface
-    (about 1 us a call, against 70 us for a plain ``Function`` call from Python).
-
-    Holds its own work arrays; calls from several threads are serialised by a lock.
-    """
-
-    def __init__(self, model: BlockModel) -> None:
-        fg = model.functions()
-        self.x = np.zeros(len(model.states))
-        self.u = np.zeros(len(model.inputs))
-        self.m = np.ones(len(model.droppable))
-        self.p = np.array(model.param_values, dtype=float)
-        self.dx = np.zeros(len(model.states))
-        self.y = np.zeros(len(model.outputs))
-        self.lock = threading.Lock()
-        self._buf, self._eval = fg.buffer()
-        for i, a in enumerate((self.x, self.u, self.m, self.p)):
-            self._buf.set_arg(i, memoryview(a))
-        for i, a in enumerate((self.dx, self.y)):
-            self._buf.set_res(i, memoryview(a))
-
-    def __call__(self) -> None:
-        self._eval()
-
-
 class Block(ct.NonlinearIOSystem):
     """A python-control system evaluating a :class:`BlockModel`.
 
@@ -471,7 +346,7 @@ class Block(ct.NonlinearIOSystem):
 
     def __init__(self, model: BlockModel, name: str | None = None) -> None:
         self.model = model
-        ev = _Evaluator(model)
+        ev = Evaluator(model)
         drop_idx = [i for i, s in enumerate(model.inputs) if s.may_drop]
         out_masks = [
             [model.droppable.index(i) for i in model.valid_if.get(o, ())]

@@ -22,71 +22,12 @@ from ..errors import SignalError, SimulationError
 from ..system.compose import LoopModel, loop_model
 from ..system.state import default_state, trim_state
 from .checks import check_inputs, run_checks
-from .engine import DIVERGENCE_BOUND, Simulator, interval_masks, masks_of
+from .engine import Simulator, interval_masks, masks_of
+from .response import Response, check_outputs, dropped_rows, make_response
+from .scipy_path import simulate_scipy
 from .threads import single_threaded_blas
 
 __all__ = ["Response", "SimulationError", "simulate", "state_scales"]
-
-
-class Response(ct.TimeResponseData):
-    """python-control's ``TimeResponseData`` with what wingctl's checks found.
-
-    Attributes
-    ----------
-    findings : list of Finding
-        Every block check's findings (:mod:`wingctl.sim.checks`).
-    saturation : SaturationReport or None
-        The lift inversion's saturation report (None without a lift reference).
-    min_covariance_eigenvalue : float or None
-        Smallest eigenvalue of the observer's covariance along the run (None
-        without an observer).
-    stats : dict
-        Counters of the integration (groups, calls, compiled).
-    """
-
-    findings: list
-    saturation: Any
-    min_covariance_eigenvalue: float | None
-    stats: dict
-
-    def signal(self, name: str) -> np.ndarray:
-        """An input, output or state of the response by name."""
-        for labels, data in (
-            (self.output_labels, self.outputs),
-            (self.input_labels, self.inputs),
-            (self.state_labels, self.states),
-        ):
-            if labels is not None and name in labels:
-                return np.atleast_2d(data)[list(labels).index(name)]
-        raise KeyError(f"no signal {name!r} in the response of {self.sysname!r}")
-
-
-def _response(system, t, y, x, u, findings=(), stats=None) -> Response:
-    r = Response(
-        t,
-        y,
-        x,
-        u,
-        issiso=system.issiso(),
-        output_labels=system.output_labels,
-        input_labels=system.input_labels,
-        state_labels=system.state_labels,
-        sysname=system.name,
-        title="Input/output response for " + system.name,
-        return_x=True,
-    )
-    r.findings = list(findings)
-    r.stats = dict(stats or {})
-    r.saturation = None
-    r.min_covariance_eigenvalue = None
-    for f in r.findings:
-        if "saturation" in f.data:
-            r.saturation = f.data["saturation"]
-        if "min_covariance_eigenvalue" in f.data:
-            v = f.data["min_covariance_eigenvalue"][0]
-            cur = r.min_covariance_eigenvalue
-            r.min_covariance_eigenvalue = v if cur is None else min(cur, v)
-    return r
 
 
 def state_scales(system) -> np.ndarray:
@@ -345,7 +286,7 @@ def _simulate(
     else:
         t_out = None
     if solver == "scipy" or not ours:
-        return _scipy(system, lm, t, U, x0, t_out, rtol, atol, method, solve_ivp_kwargs)
+        return simulate_scipy(system, lm, t, U, x0, t_out, rtol, atol, method, solve_ivp_kwargs)
     if solve_ivp_kwargs:
         raise ValueError(
             f"the {solver} path takes no solve_ivp options {sorted(solve_ivp_kwargs)} "
@@ -377,8 +318,8 @@ def _simulate(
     )
     X, Y, valid, stats = run.states, run.outputs, run.valid, run.stats
     Y[valid == 0] = np.nan
-    Uout = np.where(_dropped_rows(system, lm, Mg), np.nan, Ug)
-    _check_outputs(system, grid, np.where(valid == 0, 0.0, Y), Uout, lm)
+    Uout = np.where(dropped_rows(system, lm, Mg), np.nan, Ug)
+    check_outputs(system, grid, np.where(valid == 0, 0.0, Y), Uout, lm)
     if t_out is not None:
         idx = np.searchsorted(grid, t_out)
         grid, X, Y, Uout, Ug, Mg = (
@@ -389,27 +330,9 @@ def _simulate(
             Ug[:, idx],
             Mg[:, idx],
         )
-    resp = _response(system, grid, Y, X, Uout, stats=stats)
+    resp = make_response(system, grid, Y, X, Uout, stats=stats)
     resp.findings = run_checks(lm, resp, X, Ug, Mg, p, simulator.signals)
-    return _response(system, grid, Y, X, Uout, resp.findings, stats)
-
-
-def _check_outputs(system, t, Y, U, lm) -> None:
-    """A non-finite output that no dropped sample explains is an error."""
-    dropped = np.zeros(t.size, bool)
-    for name in lm.droppable if lm is not None else []:
-        dropped |= np.isnan(U[list(system.input_labels).index(name)])
-    for i, k in enumerate(system.output_labels):
-        bad = ~np.isfinite(Y[i])
-        if lm is not None:
-            bad &= ~dropped
-        if bad.any():
-            j = int(np.flatnonzero(bad)[0])
-            raise SimulationError(
-                f"output {k!r} = {float(Y[i, j])!r} is not finite (no input dropout explains it)",
-                float(t[j]),
-                system.name,
-            )
+    return make_response(system, grid, Y, X, Uout, resp.findings, stats)
 
 
 def _interval_values(grid, t, mi, ms):
@@ -421,90 +344,3 @@ def _interval_values(grid, t, mi, ms):
     on = np.isin(grid, t)
     out[on] = ms[np.searchsorted(t, grid[on])]
     return out
-
-
-def _dropped_rows(system, lm, M) -> np.ndarray:
-    """Where each loop input was a dropped sample (NaN in the response's inputs)."""
-    out = np.zeros((system.ninputs, M.shape[1] if M.size else 0), bool)
-    for r, name in enumerate(lm.droppable):
-        out[list(system.input_labels).index(name)] = M[r] == 0
-    return out if out.size else np.zeros((system.ninputs, 1), bool)
-
-
-def _divergence_event(scales: np.ndarray):
-    """Terminal solve_ivp event: a state beyond DIVERGENCE_BOUND times its typical size, or
-    not finite.  LSODA does not fail on a finite-time blow-up (it shrinks its step
-    forever), so divergence is detected explicitly."""
-    inv = 1.0 / scales
-
-    def event(t, x):
-        r = np.abs(x) * inv
-        value = DIVERGENCE_BOUND - r.max() if np.all(np.isfinite(r)) else -1.0
-        if value <= 0.0 and t < event.t_diverged:
-            event.t_diverged = float(t)
-        return value
-
-    event.terminal = True
-    event.t_diverged = np.inf
-    return event
-
-
-def _scipy(system, lm, t, U, x0, t_out, rtol, atol, method, kw) -> Response:
-    """``ct.input_output_response`` with solve_ivp.
-
-    python-control evaluates an interconnect by sweeping its blocks until the signals
-    stop changing, compared with ``==``; a NaN (a dropped sample) never compares equal,
-    so it reports an algebraic loop.  Dropped samples are therefore refused here.
-    """
-    if lm is not None:
-        for name in lm.droppable:
-            if np.isnan(U[list(system.input_labels).index(name)]).any():
-                raise SignalError(
-                    f"input {name!r} has dropped (NaN) samples, which python-control's "
-                    "interconnect evaluation cannot take (its signal sweep compares values "
-                    "with ==); simulate them on the compiled path (solver='rosenbrock')"
-                )
-    kw = dict(kw)
-    kw.update(method=method, rtol=rtol)
-    if lm is not None:
-        kw["atol"] = rtol * lm.scales if atol is None else atol
-        kw.setdefault("max_step", float(np.min(np.diff(t))))
-    elif atol is not None:
-        kw["atol"] = atol
-    t_ev = t if t_out is None else t_out
-    scales = lm.scales if lm is not None else np.ones(system.nstates)
-    diverged = _divergence_event(scales)
-    user = kw.pop("events", None)
-    kw["events"] = [diverged, *([] if user is None else list(np.atleast_1d(user)))]
-    try:
-        r = ct.input_output_response(
-            system,
-            t,
-            U,
-            x0,
-            evaluation_times=t_ev,
-            solve_ivp_kwargs=kw,
-            return_states=True,
-            ignore_errors=True,
-        )
-    except ValueError as exc:
-        raise SimulationError(
-            f"the solver failed before the first output time ({exc})", float(t[0]), system.name
-        ) from None
-    if not r.success or r.time.size == 0 or r.time[-1] < t_ev[-1]:
-        t_stop = float(r.time[-1]) if r.time.size else float(t[0])
-        if np.isfinite(diverged.t_diverged):
-            raise SimulationError(
-                f"a state diverged (beyond {DIVERGENCE_BOUND:g} times its typical size, or "
-                "not finite)",
-                diverged.t_diverged,
-                system.name,
-            )
-        raise SimulationError(str(r.message or "solver stopped early"), t_stop, system.name)
-    _check_outputs(system, r.time, np.atleast_2d(r.outputs), np.atleast_2d(r.inputs), lm)
-    resp = _response(system, r.time, r.outputs, r.states, r.inputs)
-    if lm is not None:
-        Uc, M = masks_of(lm, system.input_labels, np.atleast_2d(r.inputs))
-        resp.findings = run_checks(lm, resp, np.atleast_2d(r.states), Uc, M, lm.p0)
-        return _response(system, r.time, r.outputs, r.states, r.inputs, resp.findings)
-    return resp

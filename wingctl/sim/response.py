@@ -1,0 +1,99 @@
+"""The result of a simulation run (:class:`Response`) and the checks of its outputs."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import control as ct
+import numpy as np
+
+from ..errors import SimulationError
+
+__all__ = ["Response", "check_outputs", "dropped_rows", "make_response"]
+
+
+class Response(ct.TimeResponseData):
+    """python-control's ``TimeResponseData`` with what wingctl's checks found.
+
+    Attributes
+    ----------
+    findings : list of Finding
+        Every block check's findings (:mod:`wingctl.sim.checks`).
+    saturation : SaturationReport or None
+        The lift inversion's saturation report (None without a lift reference).
+    min_covariance_eigenvalue : float or None
+        Smallest eigenvalue of the observer's covariance along the run (None
+        without an observer).
+    stats : dict
+        Counters of the integration (groups, calls, compiled).
+    """
+
+    findings: list
+    saturation: Any
+    min_covariance_eigenvalue: float | None
+    stats: dict
+
+    def signal(self, name: str) -> np.ndarray:
+        """An input, output or state of the response by name."""
+        for labels, data in (
+            (self.output_labels, self.outputs),
+            (self.input_labels, self.inputs),
+            (self.state_labels, self.states),
+        ):
+            if labels is not None and name in labels:
+                return np.atleast_2d(data)[list(labels).index(name)]
+        raise KeyError(f"no signal {name!r} in the response of {self.sysname!r}")
+
+
+def make_response(system, t, y, x, u, findings=(), stats=None) -> Response:
+    r = Response(
+        t,
+        y,
+        x,
+        u,
+        issiso=system.issiso(),
+        output_labels=system.output_labels,
+        input_labels=system.input_labels,
+        state_labels=system.state_labels,
+        sysname=system.name,
+        title="Input/output response for " + system.name,
+        return_x=True,
+    )
+    r.findings = list(findings)
+    r.stats = dict(stats or {})
+    r.saturation = None
+    r.min_covariance_eigenvalue = None
+    for f in r.findings:
+        if "saturation" in f.data:
+            r.saturation = f.data["saturation"]
+        if "min_covariance_eigenvalue" in f.data:
+            v = f.data["min_covariance_eigenvalue"][0]
+            cur = r.min_covariance_eigenvalue
+            r.min_covariance_eigenvalue = v if cur is None else min(cur, v)
+    return r
+
+
+def check_outputs(system, t, Y, U, lm) -> None:
+    """A non-finite output that no dropped sample explains is an error."""
+    dropped = np.zeros(t.size, bool)
+    for name in lm.droppable if lm is not None else []:
+        dropped |= np.isnan(U[list(system.input_labels).index(name)])
+    for i, k in enumerate(system.output_labels):
+        bad = ~np.isfinite(Y[i])
+        if lm is not None:
+            bad &= ~dropped
+        if bad.any():
+            j = int(np.flatnonzero(bad)[0])
+            raise SimulationError(
+                f"output {k!r} = {float(Y[i, j])!r} is not finite (no input dropout explains it)",
+                float(t[j]),
+                system.name,
+            )
+
+
+def dropped_rows(system, lm, M) -> np.ndarray:
+    """Where each loop input was a dropped sample (NaN in the response's inputs)."""
+    out = np.zeros((system.ninputs, M.shape[1] if M.size else 0), bool)
+    for r, name in enumerate(lm.droppable):
+        out[list(system.input_labels).index(name)] = M[r] == 0
+    return out if out.size else np.zeros((system.ninputs, 1), bool)

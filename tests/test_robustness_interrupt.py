@@ -27,6 +27,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from wingctl.cli import main
 from wingctl.cli.isolate import GRACE, run_isolated
 
 pytestmark = pytest.mark.skipif(not hasattr(os, "fork"), reason="needs POSIX fork/killpg")
@@ -172,3 +173,35 @@ def test_a_child_killed_by_a_signal_is_one_line(capfd, tmp_path):
     assert err == ["wingctl: error: the command's process was killed by SIGKILL"]
     assert list(tmp_path.iterdir()) == []  # its temporary file is removed
     assert GRACE < 1.0
+
+
+#: Ctrl-C while the command modules load: a finder raises KeyboardInterrupt when the
+#: CLI's main module is imported, as SIGINT would at that instant (deterministic, no timing).
+EARLY = """
+import sys
+class Interrupt:
+    def find_spec(self, name, path=None, target=None):
+        if name == "wingctl.cli._main":
+            raise KeyboardInterrupt
+sys.meta_path.insert(0, Interrupt())
+sys.argv = ["wingctl", "analyse"]
+from wingctl.cli import main
+sys.exit(main())
+"""
+
+
+def test_ctrl_c_while_the_commands_load_exits_130_without_a_traceback():
+    r = subprocess.run([sys.executable, "-c", EARLY], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 130
+    assert r.stderr == "wingctl: interrupted\n" and r.stdout == ""
+
+
+def test_ctrl_c_while_the_parser_is_built_exits_130(monkeypatch, capsys):
+    import wingctl.cli._main as cli_main
+
+    def interrupted():
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(cli_main, "build_parser", interrupted)
+    assert main(["analyse"]) == 130
+    assert capsys.readouterr().err == "wingctl: interrupted\n"

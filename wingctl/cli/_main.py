@@ -264,12 +264,11 @@ def main(argv: Sequence[str] | None = None, *, isolate: bool | None = None) -> i
         (:mod:`wingctl.cli.isolate`).  Default: when run as the program (no
         ``argv``, the process's own stdout and stderr, POSIX).
     """
-    parser = build_parser()
     with warnings.catch_warnings():
         warnings.simplefilter("always", WingctlWarning)
         warnings.showwarning = _show_warning
         try:
-            args = parser.parse_args(argv)
+            args = build_parser().parse_args(argv)
             check_paths(args)
         except SystemExit:
             raise

@@ -139,7 +139,17 @@ def test_cli_text_and_csv(tmp_path, capsys):
     assert main(["montecarlo", "--n", "2", "--workers", "1", "-o", str(out_csv)]) == 0
     text = capsys.readouterr().out
     assert "lift_rmse (N)" in text and "2 runs" in text
-    assert len(pd.read_csv(out_csv)) == 2
+    df = pd.read_csv(out_csv, comment="#")
+    assert len(df) == 2
+    # the provenance block (issue 14): version, configuration hash, seed, a unit per column
+    from wingctl.io import read_provenance
+    from wingctl.provenance import config_sha256, wingctl_version
+
+    rec = read_provenance(out_csv)
+    assert rec["wingctl_version"] == wingctl_version() and rec["seed"] == 0 and rec["n"] == 2
+    assert rec["config_sha256"] == config_sha256(wingctl.WingParams())
+    assert set(rec["units"]) == set(df.columns)
+    assert rec["units"]["E_w"] == "Pa" and rec["units"]["lift_rmse"] == "N"
 
 
 @pytest.mark.parametrize("argv", [["--n", "0"], ["--n", "x"], ["--workers", "0"], ["--dt", "-1"]])
@@ -253,7 +263,7 @@ def test_a_real_dask_cluster_gives_the_local_results(tmp_path, batch):
                 break
             time.sleep(1.0)  # the workers are still starting
         assert rc == 0, (tmp_path / "dask.log").read_text()[-2000:]
-        df = pd.read_csv(out, index_col="run", keep_default_na=False)
+        df = pd.read_csv(out, index_col="run", keep_default_na=False, comment="#")
         for k in METRICS[1:]:
             np.testing.assert_allclose(df[k].astype(float), batch[k].astype(float), rtol=1e-12)
         assert (df["stable"].astype(str) == batch["stable"].astype(str)).all()

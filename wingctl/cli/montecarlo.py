@@ -32,7 +32,12 @@ def register(sub) -> None:
     )
     p.add_argument("--json", action="store_true", help="print JSON {n, seed, summary, runs}")
     add_output(
-        p, "-o", "--output", dest="output", metavar="OUT.csv", help="write every run as CSV"
+        p,
+        "-o",
+        "--output",
+        dest="output",
+        metavar="OUT.csv",
+        help=HELP_OUTPUT,
     )
     add_force(p)
     p.add_argument(
@@ -132,6 +137,57 @@ def _client(address: str):
         ) from None
 
 
+HELP_OUTPUT = (
+    "write every run as CSV, opened by a comment block (TOML after '# '): wingctl's version, "
+    "the configuration's SHA-256, the seed, the settings and each column's unit "
+    "(wingctl.io.read_provenance reads it; pandas: comment='#')"
+)
+
+#: Units of the Monte Carlo columns that are not WingParams fields.
+COLUMN_UNITS = {
+    "run": "",
+    "amplitude": "rad",
+    "duration": "s",
+    "eskin_scale": "",
+    "eskin_bias": "rad",
+    "stable": "bool",
+    "lift_rmse": "N",
+    "lift_peak_error": "N",
+    "alpha_hat_rmse": "rad",
+    "alpha_hat_peak_error": "rad",
+    "saturation_time": "s",
+    "error": "text (empty when the run succeeded)",
+}
+
+
+def _provenance(args, p, df, spec) -> dict:
+    """The comment block of ``-o``: version, configuration, seed, settings, column units."""
+    import dataclasses
+
+    from ..provenance import config_sha256, wingctl_version
+
+    fields = {f.name: f.metadata.get("unit", "") for f in dataclasses.fields(p)}
+    units = {c: COLUMN_UNITS.get(c, fields.get(c, "")) for c in ["run", *df.columns]}
+    rec = {
+        "title": "wingctl montecarlo output: one row per run, SI units, angles in rad",
+        "wingctl_version": wingctl_version(),
+        "command": "montecarlo",
+        "config": p.name,
+        "config_file": "" if args.config is None else str(args.config),
+        "config_sha256": config_sha256(p),
+        "hydro": p.hydro,
+        "n": int(args.n),
+        "seed": int(args.seed),
+        "dt_s": float(args.dt),
+        "from_calibration": [str(x) for x in args.from_calibration or []],
+        "scheduler": str(args.scheduler or "local"),
+        "units": units,
+    }
+    if spec is not None:
+        rec["refused_draws"] = float(df.attrs.get("refused", 0.0))
+    return rec
+
+
 def run(args) -> int:
     from ..studies.montecarlo import montecarlo
 
@@ -157,9 +213,13 @@ def run(args) -> int:
             client.close()
     if args.output:
         from ..files import atomic_write
+        from ..provenance import comment_block
 
+        block = comment_block(_provenance(args, p, df, spec))
         with atomic_write(args.output) as tmp:
-            df.to_csv(tmp)
+            with open(tmp, "w", encoding="utf-8", newline="") as f:
+                f.write(block)
+                df.to_csv(f)
     summary = _summary(df)
     if args.json:
         runs = [

@@ -2,7 +2,7 @@
 
 Python handles a signal only between bytecodes of its main thread.  wingctl's
 long computations run in compiled code that holds the interpreter lock (the
-numba integrator, scipy, typst): a Ctrl-C during a long simulation waits for
+compiled CasADi integrator, scipy, typst): a Ctrl-C during a long simulation waits for
 the call to return, which for a long input takes minutes; worker processes of
 a Monte Carlo batch even finish their whole queue first.
 

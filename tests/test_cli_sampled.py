@@ -1,0 +1,78 @@
+"""The sensor-reality options of the CLI: --sample-rate, --latency, --eskin-scale, --eskin-bias."""
+
+import json
+
+import numpy as np
+import pytest
+
+from wingctl.cli import main
+from wingctl.io import read_columns
+
+
+@pytest.fixture
+def alpha_file(tmp_path):
+    t = np.round(np.arange(0, 3.0 + 1e-9, 0.01), 2)
+    a = np.where(t >= 1.0, 0.03, 0.0)
+    path = tmp_path / "alpha.csv"
+    path.write_text("t,alpha\n" + "".join(f"{x!r},{y!r}\n" for x, y in zip(t, a, strict=True)))
+    return path
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (["--sample-rate", "0"], "--sample-rate"),
+        (["--sample-rate", "-100"], "--sample-rate"),
+        (["--sample-rate", "5"], "sample rate = 5 Hz"),  # below the design's 7.06 Hz
+        (["--sample-rate", "100", "--latency", "-0.01"], "--latency"),
+        (["--eskin-scale", "0"], "--eskin-scale"),
+        (["--latency", "0.01"], "--latency needs --sample-rate"),
+    ],
+)
+def test_bad_sampling_input_is_one_line_and_exit_2(args, needle, alpha_file, tmp_path, capsys):
+    out = tmp_path / "o.csv"
+    assert main(["simulate", "--alpha", str(alpha_file), "-o", str(out), *args]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and needle in err[0], err
+    assert not out.exists()
+
+
+def test_simulate_sampled_writes_one_row_per_sample(alpha_file, tmp_path):
+    out = tmp_path / "o.csv"
+    argv = ["simulate", "--alpha", str(alpha_file), "-o", str(out), "--seed", "1"]
+    assert main([*argv, "--sample-rate", "50", "--latency", "0.03"]) == 0
+    text = [ln for ln in out.read_text().splitlines() if not ln.startswith("#")]
+    cols = read_columns(out, text[0].split(","))
+    np.testing.assert_allclose(np.diff(cols["t"]), 0.02, atol=1e-12)  # the sample period
+    # the loop rejects the 0.03 rad gust: back near the reference 2 s after it
+    assert abs(cols["F_l"][-1] - 0.2) < 5e-3
+    assert "sample_rate_Hz = 50.0" in out.read_text()
+
+
+def test_eskin_bias_acts_on_the_continuous_loop(alpha_file, tmp_path):
+    """1 mrad of bias moves the steady lift by about -14 mN (the sensor budget, N-notes)."""
+    out = tmp_path / "o.csv"
+    argv = ["simulate", "--alpha", str(alpha_file), "-o", str(out), "--seed", "1"]
+    assert main([*argv, "--eskin-bias", "0.001"]) == 0
+    text = [ln for ln in out.read_text().splitlines() if not ln.startswith("#")]
+    F0 = read_columns(out, text[0].split(","))["F_l"][0]
+    assert F0 - 0.2 == pytest.approx(-0.0139, abs=1e-3)
+
+
+def test_analyse_sampled_margins_per_break(capsys):
+    assert main(["analyse", "--sample-rate", "100", "--latency", "0.02", "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)["sampled"]
+    assert d["stable"] and d["spectral_radius"] < 1
+    assert set(d["margins"]) == {"P_cmd", "theta_meas", "P_meas"}
+    m = d["margins"]["theta_meas"]
+    assert m["dt_s"] == 0.01
+    # the static lower end does not move; the upper end falls with the latency (S4)
+    assert m["gain_range"][0] == pytest.approx(0.9505, abs=1e-4)
+    assert 1.0 < m["gain_range"][1] < 2.168
+
+
+def test_montecarlo_sampled_runs(capsys):
+    assert main(["montecarlo", "--n", "2", "--sample-rate", "100", "--workers", "1"]) == 0
+    out = capsys.readouterr().out
+    assert "sampled loop: 100 Hz, latency 0 ms" in out
+    assert "2 runs" in out

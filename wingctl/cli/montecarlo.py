@@ -225,8 +225,7 @@ def run(args) -> int:
     if sampling is not None:
         if args.scheduler or args.workers not in (None, 1):
             raise ValueError(
-                "--sample-rate runs the sampled loop in this process: no --scheduler or "
-                "--workers"
+                "--sample-rate runs the sampled loop in this process: no --scheduler or --workers"
             )
         from ..sampled.montecarlo import sampled_montecarlo
 

@@ -14,7 +14,8 @@ def alpha_file(tmp_path):
     t = np.round(np.arange(0, 3.0 + 1e-9, 0.01), 2)
     a = np.where(t >= 1.0, 0.03, 0.0)
     path = tmp_path / "alpha.csv"
-    path.write_text("t,alpha\n" + "".join(f"{x!r},{y!r}\n" for x, y in zip(t, a, strict=True)))
+    rows = "".join(f"{float(x)!r},{float(y)!r}\n" for x, y in zip(t, a, strict=True))
+    path.write_text("t,alpha\n" + rows)
     return path
 
 

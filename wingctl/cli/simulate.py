@@ -115,12 +115,12 @@ def run(args) -> int:
         raise ValueError("--pressure is only used with --mode constant-pressure")
     p = load_params(args.config, args)
     OPTIONS["--pressure"].check_config(args.pressure, p)
+    sampling = sampling_from(args, p)
     data = read_time_series(args.alpha, "alpha")
     t, alpha = data["t"], data["alpha"]
     F_ref = p.F_ref if args.lift_ref is None else args.lift_ref
     seed = args.seed if args.seed is not None else secrets.randbelow(SEED_MAX + 1)
     noise = eskin_noise(t, args.noise_std, rate=args.noise_rate, seed=seed, dropouts=args.dropout)
-    sampling = sampling_from(args, p)
     scale, bias = args.eskin_scale, args.eskin_bias
     if sampling is not None:
         if args.mode != "controlled":

@@ -77,3 +77,18 @@ def test_montecarlo_sampled_runs(capsys):
     out = capsys.readouterr().out
     assert "sampled loop: 100 Hz, latency 0 ms" in out
     assert "2 runs" in out
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["report", "--sample-rate", "0"],
+        ["montecarlo", "--latency", "-1"],
+        ["analyse", "--eskin-scale", "-1"],
+        ["analyse", "--sample-rate", "3"],
+    ],
+)
+def test_every_command_refuses_bad_sampling(argv, capsys):
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("wingctl: error:"), err

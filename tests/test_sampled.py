@@ -192,3 +192,24 @@ def test_static_divergence_limit_is_the_continuous_one(an100, params):
     m = an100.margins(breaks=("theta_meas",))["theta_meas"]
     assert m.dt == 0.01
     assert m.gain_range[0] == pytest.approx(0.950547, abs=1e-5)
+
+
+def test_noisy_run_with_a_dropout_keeps_the_covariance_positive_definite(an100):
+    """e-skin noise at the filter's own R_d = R f_s (0.01 rad at 100 Hz) and a 0.5 s dropout:
+    the Joseph-form update keeps the prior covariance positive definite throughout."""
+    from wingctl.disturbances.noise import eskin_noise
+
+    t = np.linspace(0.0, 4.0, 401)
+    noise = eskin_noise(t, 0.01, rate=100.0, seed=3, dropouts=[(1.0, 1.5)])
+    r = simulate_sampled(None, an100.sampling, t, 0.0, noise=noise, loop=an100.loop)
+    assert np.isnan(r.signal("theta_meas")).sum() == 51  # the instants in [1.0, 1.5] s
+    assert r.min_covariance_eigenvalue > 0
+    assert np.all(np.isfinite(r.signal("alpha_hat")))
+
+
+def test_the_unsteady_wing_runs_sampled_from_its_own_trim():
+    p = wingctl.WingParams(hydro="unsteady")
+    t = np.linspace(0.0, 1.0, 101)
+    r = simulate_sampled(p, Sampling(100.0, 0.02), t, 0.0, check_rate=False)
+    assert "wing_lag_W1" in r.state_labels
+    assert np.max(np.abs(r.signal("F_l") - p.F_ref)) < 1e-9

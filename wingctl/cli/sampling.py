@@ -20,7 +20,7 @@ def add_sampling(p: argparse.ArgumentParser) -> None:
     add_numeric(
         p,
         "--sample-rate",
-        default_text="none: the continuous loop (the paper's idealisation)",
+        default_text="none: the continuous loop, the paper's idealisation",
     )
     add_numeric(p, "--latency", default_text="0; only with --sample-rate")
     add_numeric(p, "--eskin-scale", default=1.0)

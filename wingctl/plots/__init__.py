@@ -22,6 +22,7 @@ from .scenarios import (
     plot_steady_errors,
     plot_steps,
 )
+from .stability_region import plot_stability_region
 from .water import (
     plot_envelope_margins,
     plot_gusts_in_water,
@@ -53,6 +54,7 @@ __all__ = [
     "plot_observer_test",
     "plot_observer_test_in_water",
     "plot_sensitivities",
+    "plot_stability_region",
     "plot_steady_errors",
     "plot_steps",
     "plot_table_i",

@@ -135,9 +135,7 @@ class SampledLoop:
         (rad, [-pi/2, pi/2]), checked as :func:`wingctl.eskin` checks them; ``plant``: a
         real wing other than the design's (its actuator and wing parameters, as the Monte
         Carlo study's plants; same ``hydro``)."""
-        from ..blocks.eskin import eskin_model
-
-        eskin_model(self.params, scale=scale, bias=bias)  # validation only
+        _check_eskin(scale, bias)
         lm = self.plant_model
         if plant is None:
             pp = self.pp.copy()
@@ -243,6 +241,26 @@ class SampledLoop:
         )
         cl = gust_loop(self.params, sensor=eskin(self.params), observer=obs)
         return cl, loop_model(cl)
+
+
+def _check_eskin(scale, bias) -> None:
+    """The e-skin block's ranges (:func:`wingctl.blocks.eskin.eskin_model`), without building
+    a block: the analyser checks them at every call."""
+    import math
+    import numbers
+
+    from ..errors import ParameterError
+
+    for label, v, unit, lo, hi, valid in (
+        ("scale", scale, "", 0.0, 10.0, "(0, 10]"),
+        ("bias", bias, " rad", -math.pi / 2, math.pi / 2, "[-pi/2, pi/2] rad"),
+    ):
+        if isinstance(v, bool) or not isinstance(v, numbers.Real) or not math.isfinite(v):
+            raise ParameterError(f"e-skin {label} = {v!r} must be a finite number")
+        if not (lo < v <= hi if label == "scale" else lo <= v <= hi):
+            raise ParameterError(
+                f"e-skin {label} = {v!r}{unit} is outside its valid range {valid}"
+            )
 
 
 def _rk4(f, x, u, a0, a1, t0, t1, T, n, pp):

@@ -162,11 +162,15 @@ def test_every_output_option_documents_the_policy():
     sub = next(a for a in parser._actions if a.dest == "command")
     for name, p in sub.choices.items():
         outputs = p.get_default("_outputs") or ()
+        dirs = p.get_default("_output_dirs") or ()  # export --c DIR
         force = [a for a in p._actions if "--force" in a.option_strings]
-        assert bool(outputs) == bool(force), name
+        assert bool(outputs or dirs) == bool(force), name
         for dest, flag, _ in outputs:
             action = next(a for a in p._actions if a.dest == dest)
             assert "refused if it exists, unless --force" in action.help, (name, flag)
+        for dest, flag in dirs:
+            action = next(a for a in p._actions if a.dest == dest)
+            assert "refused if it exists and is not empty, unless --force" in action.help, flag
         if force:
             assert "an input file is never overwritten" in force[0].help
     doc = sys.modules["wingctl.cli._main"].__doc__

@@ -23,7 +23,13 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
-__all__ = ["atomic_write", "temporary_path", "write_bytes", "write_text"]
+__all__ = [
+    "atomic_write",
+    "check_output_directory",
+    "temporary_path",
+    "write_bytes",
+    "write_text",
+]
 
 
 def temporary_path(path: str | Path, pid: int | None = None) -> Path:
@@ -88,3 +94,46 @@ def write_bytes(path: str | Path, data: bytes) -> None:
     """Write ``data`` to ``path`` atomically."""
     with atomic_write(path) as tmp:
         tmp.write_bytes(data)
+
+
+def check_output_directory(path: str | Path, force: bool = False, flag: str = "") -> Path:
+    """Check a directory that a command fills with files (``wingctl export --c DIR``).
+
+    The policy for files (:mod:`wingctl.cli.outputs`), for a directory: one
+    that exists and is not empty is refused unless ``force`` (and then only the
+    files written are replaced; others in it are kept); a path that exists and
+    is not a directory is refused, even with ``force``; the parent must exist
+    and be writable (only the directory itself is created).
+
+    Parameters
+    ----------
+    path : str or Path
+        The directory.
+    force : bool
+        Accept a non-empty directory.
+    flag : str
+        The option naming it, for the messages (``"--c"``).
+
+    Returns
+    -------
+    Path
+
+    Raises
+    ------
+    FileExistsError, FileNotFoundError, PermissionError
+        The first rule broken, in one line naming the path.
+    """
+    what = f"{flag} {path}" if flag else f"{path}"
+    if not str(path).strip():
+        raise FileNotFoundError(f"{flag or 'directory'}: empty path")
+    p = Path(path)
+    if p.exists() and not p.is_dir():
+        raise FileExistsError(f"{what} exists and is not a directory")
+    if p.is_dir() and any(p.iterdir()) and not force:
+        raise FileExistsError(f"{what} exists and is not empty; use --force to overwrite it")
+    where = p if p.is_dir() else Path(os.path.realpath(p)).parent
+    if not where.is_dir():
+        raise FileNotFoundError(f"{what}: the folder {where} does not exist")
+    if not os.access(where, os.W_OK | os.X_OK):
+        raise PermissionError(f"{what}: cannot write in {where}")
+    return p

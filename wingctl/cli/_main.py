@@ -24,7 +24,8 @@ before any work:
 - an output is never one of the command's input files (``--config``,
   ``simulate --alpha``), even with ``--force``;
 - an existing output is replaced only with ``--force`` (``simulate -o``,
-  ``montecarlo -o``, ``report -o``/``--png``, ``config --write``);
+  ``montecarlo -o``, ``report -o``/``--png``, ``config --write``); an output
+  directory (``export --c DIR``) only if it is empty, unless ``--force``;
 - its folder must exist and be writable (only the report's default folder,
   ``reports/out``, is created);
 - outputs are written to a temporary file beside the target and renamed
@@ -71,6 +72,7 @@ COMMANDS = (
     "report",
     "config",
     "calibrate",
+    "export",
 )
 
 

@@ -341,6 +341,27 @@ _TABLE = [
         metavar="S",
     ),
     NumericOption(
+        "--sample-rate",
+        "sample rate of the e-skin, the pressure sensor and the controller",
+        "Hz",
+        0.0,
+        1e5,
+        lo_open=True,
+        why="a rate > 0; beyond 100 kHz a period is below 10 us and the per-period substep "
+        "counts of the plant and the observer mean nothing (wingctl.sampled.Sampling)",
+        metavar="HZ",
+    ),
+    NumericOption(
+        "--latency",
+        "latency from a sample to its pressure command reaching the actuator",
+        "s",
+        0.0,
+        3600.0,
+        why="a delay >= 0, any value (also a non-multiple of the period); an hour bounds "
+        "it only to keep it finite (wingctl.sampled.Sampling)",
+        metavar="S",
+    ),
+    NumericOption(
         "--posterior",
         "MCMC steps per walker of the posterior check",
         "",

@@ -13,6 +13,10 @@ computation:
   and no two outputs of the command are the same file;
 - it does not exist, unless ``--force`` is given.
 
+An output *directory* (:func:`add_output_dir`, ``export --c DIR``) follows the
+same rules (:func:`wingctl.files.check_output_directory`): refused if it exists
+and is not empty, unless ``--force``; never a file; its folder must exist.
+
 Violations raise :class:`OutputPathError` (exit status 2, one line).
 """
 
@@ -24,7 +28,7 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 
 from ..errors import WingctlError
-from ..files import temporary_path
+from ..files import check_output_directory, temporary_path
 
 __all__ = [
     "FORCE_HELP",
@@ -32,6 +36,7 @@ __all__ = [
     "add_force",
     "add_input",
     "add_output",
+    "add_output_dir",
     "check_paths",
     "output_paths",
 ]
@@ -79,6 +84,21 @@ def add_output(
     policy = "; refused if it exists, unless --force"
     p.add_argument(*flags, dest=dest, metavar=metavar, required=required, help=help + policy)
     _append_default(p, "_outputs", (dest, flags[-1], default))
+
+
+def add_output_dir(
+    p: argparse.ArgumentParser,
+    *flags: str,
+    dest: str,
+    metavar: str,
+    help: str,
+    required: bool = False,
+) -> None:
+    """Add an output-directory option (a command that writes several files into it),
+    checked by :func:`check_paths` (see the module notes)."""
+    policy = "; refused if it exists and is not empty, unless --force"
+    p.add_argument(*flags, dest=dest, metavar=metavar, required=required, help=help + policy)
+    _append_default(p, "_output_dirs", (dest, flags[-1]))
 
 
 def add_force(p: argparse.ArgumentParser) -> None:
@@ -165,3 +185,11 @@ def check_paths(args: argparse.Namespace) -> None:
             raise OutputPathError(f"{flag} {path} exists; use --force to overwrite it")
         _probe(folder, flag, path)
         seen.append((path, flag))
+    for dest, flag in getattr(args, "_output_dirs", ()):
+        value = getattr(args, dest, None)
+        if value is None:
+            continue
+        try:
+            check_output_directory(value, getattr(args, "force", False), flag)
+        except OSError as exc:
+            raise OutputPathError(str(exc)) from None

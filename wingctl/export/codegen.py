@@ -11,6 +11,9 @@ linked with libm only:
   ``<prefix>_casadi_...``, so two exported controllers link into one program;
 - ``casadi_real`` is ``double`` or ``float`` (``float32``); the generated code
   keeps its constants as double literals, which C converts on assignment;
+- intermediates live in the work array ``w`` the caller passes (CasADi's
+  ``avoid_stack``), which the wrapper keeps in the controller's state struct:
+  static memory the linker accounts for, and a stack frame under 1 kB;
 - CasADi's generated functions take arguments they may not use (``iw``, ``w``,
   ``mem``), which ``-Wextra`` flags: each unused parameter gets a ``(void)``
   cast (:func:`silence_unused`), the only change made to CasADi's text.
@@ -149,6 +152,10 @@ def generate(step: ca.Function, prefix: str, *, float32: bool = False) -> Genera
     real = "float" if float32 else "double"
     opts = {
         "with_header": True,
+        # intermediates in the caller's work array (the state struct), not in locals: the
+        # sampled controller's unrolled RK4 substeps have thousands, which GCC lays out
+        # as a 28 kB stack frame even at -O2 (docs/export.md)
+        "avoid_stack": True,
         "casadi_real": real,
         "casadi_int": "int",
         "prefix": f"{name}_",

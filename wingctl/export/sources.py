@@ -162,6 +162,11 @@ def render(
         ),
         "X0": ",\n".join(f"    {_g(v)}" for v in x),
         "MEASURED": MEASURED,
+        "RAM": str(
+            (2 * x.size + max(code.sizes["sz_w"], 1)) * (4 if float32 else 8)
+            + 4 * max(code.sizes["sz_iw"], 1)
+            + 16
+        ),
     }
     files = {}
     root = resources.files(__package__) / "templates"

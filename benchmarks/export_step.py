@@ -96,7 +96,7 @@ def main() -> int:
         t0 = time.perf_counter()
         exe = compile_program(out, "bench", opt=a.opt)
         t_compile = time.perf_counter() - t0
-        text = "".join(f"{r[0]!r},{r[1]!r},{r[2]!r},{r[3]!r}\n" for r in rows)
+        text = "".join(",".join(repr(v) for v in r) + "\n" for r in rows.tolist())
         r = subprocess.run(
             [str(exe), str(a.steps)], input=text, capture_output=True, text=True, check=True
         )

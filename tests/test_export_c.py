@@ -4,6 +4,7 @@ dropouts, the directory policy (the sampled controller itself: tests/test_export
 from __future__ import annotations
 
 import math
+import re
 import subprocess
 
 import casadi as ca
@@ -97,6 +98,9 @@ def test_generated_code_is_strict_c99_and_namespaced(cc, tmp_path, float32):
     )
     assert r.returncode == 0, r.stderr
     assert ("float" if float32 else "double") in code.header
+    # float code calls the float math functions only (no software double on an MCU)
+    assert ("sinf(" in code.source) == float32 and ("expf(" in code.source) == float32
+    assert not float32 or not re.search(r"(?<![\w.])(sin|exp|fabs|fmin|fmax)\(", code.source)
     nm = subprocess.run(["nm", "-g", "--defined-only", str(obj)], capture_output=True, text=True)
     if nm.returncode == 0:  # every external symbol is in the prefix's namespace
         names = [line.split()[-1] for line in nm.stdout.splitlines() if line.strip()]

@@ -14,6 +14,9 @@ linked with libm only:
 - intermediates live in the work array ``w`` the caller passes (CasADi's
   ``avoid_stack``), which the wrapper keeps in the controller's state struct:
   static memory the linker accounts for, and a stack frame under 1 kB;
+- in float, every C99 math function is called in its float version (``sinf``,
+  ``fabsf``, ``fminf`` ... :func:`float_math`): CasADi writes the double ones,
+  which on a microcontroller with a single-precision FPU are emulated in software;
 - CasADi's generated functions take arguments they may not use (``iw``, ``w``,
   ``mem``), which ``-Wextra`` flags: each unused parameter gets a ``(void)``
   cast (:func:`silence_unused`), the only change made to CasADi's text.
@@ -31,7 +34,14 @@ from pathlib import Path
 
 import casadi as ca
 
-__all__ = ["GeneratedCode", "check_prefix", "generate", "silence_unused"]
+__all__ = ["GeneratedCode", "check_prefix", "float_math", "generate", "silence_unused"]
+
+#: The C99 <math.h> functions that have a float version named with an ``f`` suffix.
+_MATH = (
+    "acos asin atan atan2 cbrt ceil copysign cos cosh erf erfc exp exp2 expm1 fabs floor "
+    "fmax fmin fmod hypot log log10 log1p log2 pow round sin sinh sqrt tan tanh trunc"
+).split()
+_MATH_CALL = re.compile(r"(?<![\w.])(" + "|".join(_MATH) + r")\s*\(")
 
 #: A C identifier short enough for every compiler's external-name limit (C99: 31).
 _PREFIX = re.compile(r"^[A-Za-z_][A-Za-z0-9_]{0,19}$")
@@ -129,6 +139,15 @@ def silence_unused(source: str) -> str:
     return "\n".join(out)
 
 
+def float_math(source: str) -> str:
+    """``source`` with every call of a C99 math function replaced by its float version.
+
+    >>> float_math("y = sqrt(x) + casadi_fabs(fabs(x));")
+    'y = sqrtf(x) + casadi_fabs(fabsf(x));'
+    """
+    return _MATH_CALL.sub(lambda m: m.group(1) + "f(", source)
+
+
 def generate(step: ca.Function, prefix: str, *, float32: bool = False) -> GeneratedCode:
     """C99 source of ``step``, renamed ``<prefix>_casadi`` (see the module notes).
 
@@ -177,9 +196,12 @@ def generate(step: ca.Function, prefix: str, *, float32: bool = False) -> Genera
         "sz_iw": int(renamed.sz_iw()),
         "sz_w": int(renamed.sz_w()),
     }
+    source = silence_unused(source)
+    if float32:
+        source = float_math(source)
     return GeneratedCode(
         name=name,
-        source=silence_unused(source).rstrip("\n") + "\n",
+        source=source.rstrip("\n") + "\n",
         header=header.rstrip("\n") + "\n",
         sizes=sizes,
         real=real,

@@ -342,24 +342,47 @@ _TABLE = [
     ),
     NumericOption(
         "--sample-rate",
-        "sample rate of the e-skin, the pressure sensor and the controller",
+        "sample rate of the e-skin, the pressure sensor and the digital controller",
         "Hz",
         0.0,
         1e5,
         lo_open=True,
-        why="a rate > 0; beyond 100 kHz a period is below 10 us and the per-period substep "
-        "counts of the plant and the observer mean nothing (wingctl.sampled.Sampling)",
+        why="wingctl.sampled.Sampling's range; the design sets a tighter lower bound (the "
+        "Nyquist frequency above the loop's fastest gain crossover, "
+        "wingctl.sampled.min_sample_rate: 7.06 Hz for the paper's)",
         metavar="HZ",
+        data_range="and at least the design's minimum sample rate (7.06 Hz for the paper's)",
     ),
     NumericOption(
         "--latency",
-        "latency from a sample to its pressure command reaching the actuator",
+        "delay from a sample to its pressure command reaching the actuator",
         "s",
         0.0,
         3600.0,
-        why="a delay >= 0, any value (also a non-multiple of the period); an hour bounds "
-        "it only to keep it finite (wingctl.sampled.Sampling)",
+        why="any delay >= 0, also a fraction of a period; an hour bounds it (only "
+        "finiteness matters physically)",
         metavar="S",
+    ),
+    NumericOption(
+        "--eskin-scale",
+        "e-skin scale g of the reading g theta + b",
+        "",
+        0.0,
+        10.0,
+        lo_open=True,
+        why="the e-skin block's range: a scale <= 0 reads no curvature or its opposite",
+        metavar="G",
+    ),
+    NumericOption(
+        "--eskin-bias",
+        "e-skin bias b of the reading g theta + b",
+        "rad",
+        -math.pi / 2,
+        math.pi / 2,
+        why="the e-skin block's range: a quarter turn is the tail's whole curvature range",
+        metavar="RAD",
+        range_label="[-pi/2, pi/2]",
+        hint=_degrees_hint,
     ),
     NumericOption(
         "--posterior",

@@ -198,3 +198,22 @@ def test_compile_errors_carry_the_compilers_message(cc, tmp_path):
     (tmp_path / "c" / "wingctl_ctrl.c").write_text("int broken(;\n")
     with pytest.raises(CompileError, match=r"wingctl_ctrl\.c"):
         compile_program(tmp_path / "c", "demo", opt="-O0")
+
+
+def test_the_makefile_builds_the_demo_and_the_bench(cc, tmp_path):
+    import shutil
+
+    if shutil.which("make") is None:
+        pytest.skip("no make on the PATH")
+    d = tmp_path / "c"
+    export_c(_toy_step(), X0, d, sample_rate_hz=RATE)
+    strict = "CFLAGS=-std=c99 -O0 -Wall -Wextra -pedantic -Werror"
+    r = subprocess.run(["make", "-C", str(d), strict], capture_output=True, text=True)
+    assert r.returncode == 0, r.stdout + r.stderr
+    rows = "".join(f"{k / RATE!r},0.3,5e4,0.2\n" for k in range(50))
+    bench = subprocess.run(
+        [d / "wingctl_ctrl_bench", "100000"], input=rows, capture_output=True, text=True
+    )
+    assert bench.returncode == 0 and float(bench.stdout) > 0  # ns per step
+    demo = _run(d / "wingctl_ctrl_demo", rows)
+    assert demo.returncode == 0 and len(demo.stdout.splitlines()) == 51

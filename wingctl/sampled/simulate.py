@@ -29,7 +29,7 @@ from ..blocks.base import resolve
 from ..errors import CovarianceWarning, SignalError, SimulationError
 from ..observers.covariance import covariance_from_states
 from ..params import WingParams
-from ..sim.simulate import Response
+from ..sim import Response
 from .loop import OUTPUTS, SampledLoop, sampled_loop
 from .sampling import Sampling, check_sampling
 

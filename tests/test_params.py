@@ -92,7 +92,8 @@ def test_toml_round_trip(tmp_path):
     p = PAPER.replace(name="stiff tail", E_w=150e3, n_tubes=3, Q_diag=(1e-3, 1e-2, 2.0))
     path = tmp_path / "wing.toml"
     text = p.to_toml(path)
-    assert "[geometry]" in text and "Eq. (wingstiffness)" in text
+    # sources cite the paper's printed equation numbers, never a LaTeX label (issue 14)
+    assert "[geometry]" in text and "Eq. (11)" in text and "wingstiffness" not in text
     assert WingParams.from_toml(path) == p
 
 

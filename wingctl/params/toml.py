@@ -17,6 +17,7 @@ import tomllib
 from pathlib import Path
 from typing import Any
 
+from .equations import number_equations
 from .wing import ParameterError
 
 __all__ = [
@@ -87,7 +88,7 @@ def params_to_toml(params, calibration: dict[str, dict[str, Any]] | None = None)
         label = _calibrated_comment(calibration[f.name]) if f.name in calibration else ""
         lines.append(
             f"{f.name} = {_toml_value(getattr(params, f.name))}  # {label}{m['doc']}{unit}; "
-            f"{m['source']}"
+            f"{number_equations(m['source'])}"
         )
     if calibration:
         lines += [

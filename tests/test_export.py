@@ -20,6 +20,7 @@ import pytest
 from wingctl import WingParams
 from wingctl.cli import main
 from wingctl.export import Provenance, c_compiler, compile_program, export_c
+from wingctl.export.codegen import generate
 from wingctl.export.design import initial_state
 from wingctl.provenance import config_sha256
 from wingctl.sampled import Sampling, controller_step, simulate_sampled
@@ -83,7 +84,7 @@ def demos(design, tmp_path_factory):
     for float32 in (False, True):
         d = tmp_path_factory.mktemp("float32" if float32 else "float64") / "c"
         export_c(
-            ctrl.step,
+            ctrl.step_fold,  # what export_design exports: the substep folded, not unrolled
             x0,
             d,
             sample_rate_hz=RATE,
@@ -92,11 +93,10 @@ def demos(design, tmp_path_factory):
             state_labels=ctrl.state_labels,
         )
         dirs[float32] = d
-    # -O0: the numbers are -O2's (ISO C mode: no contraction into FMA, no excess
-    # precision on x86-64), and it compiles the 0.7 MB generated file ten times faster;
-    # both at once (the compiler waits on nothing but the CPU)
+    # -O2, what the Makefile builds (ISO C mode: no contraction into FMA, no excess
+    # precision on x86-64, so -O0 gives the same numbers); both at once
     with ThreadPoolExecutor(2) as pool:
-        exes = pool.map(lambda d: compile_program(d, "demo", opt="-O0"), dirs.values())
+        exes = pool.map(lambda d: compile_program(d, "demo", opt="-O2"), dirs.values())
         return dict(zip(dirs, exes, strict=True))
 
 
@@ -135,6 +135,23 @@ def test_the_step_from_the_initial_state_is_the_simulations_controller(recorded,
     # (to the Newton tolerance of the trims, far below the C tolerance)
     err = _relative_error(python_outputs, recorded[1])
     assert np.all(err <= 1e-12), err
+
+
+def test_the_folded_step_is_the_python_step_and_holds_one_substep(design, trace):
+    # the C is generated from step_fold (the RK4 substep once, called `substeps` times);
+    # Python evaluates its expansion, step: the same operations, so bit for bit equal
+    _, _, ctrl, x0 = design
+    x = np.array(x0, float)
+    for _, th, P, F in trace[::10]:
+        a = [np.array(v, float).ravel() for v in ctrl.step(x, th, P, F)]
+        b = [np.array(v, float).ravel() for v in ctrl.step_fold(x, th, P, F)]
+        for u, v in zip(a, b, strict=True):
+            np.testing.assert_array_equal(u, v)
+        x = a[0]
+    code = generate(ctrl.step_fold, "wingctl_ctrl")
+    assert code.source.count("/* wingctl_rk4_substep:") == 1  # defined once
+    # unrolled, the 25 substeps were 0.7 MB of C; folded, the substep's ~1100 lines once
+    assert ctrl.substeps == 25 and len(code.source) < 100_000
 
 
 @pytest.mark.parametrize(

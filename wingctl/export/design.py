@@ -68,7 +68,7 @@ def export_design(
     p = resolve(params)
     ctrl = controller_step(p, sampling, Q=Q, R=R)
     return export_c(
-        ctrl.step,
+        ctrl.step_fold,
         initial_state(ctrl, p),
         directory,
         sample_rate_hz=sampling.rate_hz,

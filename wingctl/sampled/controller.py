@@ -65,7 +65,7 @@ from ..observers.covariance import (
 from ..observers.process import ProcessModel, default_tuning, wing_process
 from ..params import WingParams
 from .sampling import Sampling
-from .step import build_step, process_equations, rk4_substeps
+from .step import build_step, folded_step, process_equations, rk4_substeps
 
 __all__ = ["SampledController", "controller_step"]
 
@@ -85,6 +85,10 @@ class SampledController:
         ``(x, theta_meas, P_meas, F_ref, p) -> (x_next, P_cmd, alpha_hat, theta_ref,
         z_post)``: the same with the parameters as input, the curvature reference
         (rad) and the updated estimate z+ as extra outputs.
+    step_fold : casadi.Function
+        :attr:`step` with the prediction kept as one RK4 substep folded ``substeps``
+        times (an MX Function; ``step`` is its expansion): what the C export
+        generates, the substep once in a loop.
     p : ndarray
         The parameter vector of this design.
     p_slices : dict of str to (int, int)
@@ -102,6 +106,7 @@ class SampledController:
     sampling: Sampling
     step: ca.Function = field(repr=False)
     step_p: ca.Function = field(repr=False)
+    step_fold: ca.Function = field(repr=False)
     p: np.ndarray = field(repr=False)
     p_slices: dict = field(repr=False)
     state_labels: tuple[str, ...]
@@ -338,7 +343,11 @@ def controller_step(
     p_vec = np.concatenate(list(parts.values()))
     rho = _spectral_radius(model, p, parts)
     n_sub = rk4_substeps(2.0 * rho, sampling.period_s)
-    step_p = build_step(model, sampling.period_s, n_sub, pi, ref, slices, p_vec.size)
+    # one build function, two forms: SX (the fold expanded: fast calls in Python, AD) and
+    # the fold kept, the parameters baked in (one RK4 substep in a loop, for the C export)
+    args = (model, sampling.period_s, n_sub, pi, ref, slices, p_vec.size)
+    step_p = build_step(*args).expand()
+    step_fold = folded_step(*args, values=p_vec)
     labels = (*model.estimates, *covariance_labels(n), "P_i")
     xs = ca.SX.sym("x", len(labels))
     th, Pm, Fr = ca.SX.sym("theta_meas"), ca.SX.sym("P_meas"), ca.SX.sym("F_ref")
@@ -354,6 +363,7 @@ def controller_step(
         sampling=sampling,
         step=step,
         step_p=step_p,
+        step_fold=step_fold,
         p=p_vec,
         p_slices=slices,
         state_labels=labels,

@@ -161,7 +161,7 @@ def test_the_folded_step_is_the_python_step_and_holds_one_substep(design, trace)
         # (bit-identical on x86-64 with glibc); 1e-9 leaves room for another libm's last
         # bit, which the EKF does not grow (its error dynamics contract)
         (False, 1e-9),
-        # float (eps 6e-8): measured 7e-5 on P_cmd and 3e-5 on alpha_hat.  Rounding the
+        # float (eps 6e-8): measured 3.6e-5 on P_cmd and 1.7e-5 on alpha_hat.  Rounding the
         # inputs alone costs 5e-6; the rest is float arithmetic in the predicted curvature
         # (about 15 ulps of 0.47 rad), which the update turns into alpha_hat error through
         # 1 / a_alpha = 12 (alpha moves the curvature weakly: the update's condition,

@@ -58,7 +58,7 @@ def compile_program(
     prefix : str
         The export's prefix.
     opt : str
-        Optimisation flag (``-O0`` compiles the large generated file ten times faster).
+        Optimisation flag.
     flags : sequence of str
         Further compiler flags (default :data:`STRICT`).
     timeout : float

@@ -11,9 +11,12 @@ linked with libm only:
   ``<prefix>_casadi_...``, so two exported controllers link into one program;
 - ``casadi_real`` is ``double`` or ``float`` (``float32``); the generated code
   keeps its constants as double literals, which C converts on assignment;
-- intermediates live in the work array ``w`` the caller passes (CasADi's
-  ``avoid_stack``), which the wrapper keeps in the controller's state struct:
-  static memory the linker accounts for, and a stack frame under 1 kB;
+- the work array ``w`` the caller passes (the vectors of the MX step: the RK4
+  substep's carries) lives in the controller's state struct, static memory the
+  linker accounts for; the scalar intermediates of each SX function are locals
+  (CasADi's default, not ``avoid_stack``): with the prediction folded, the
+  largest frame is the substep's, under 1 kB at -O2, and locals are faster and
+  smaller code than the work array (docs/export.md);
 - in float, every C99 math function is called in its float version (``sinf``,
   ``fabsf``, ``fminf`` ... :func:`float_math`): CasADi writes the double ones,
   which on a microcontroller with a single-precision FPU are emulated in software;
@@ -171,10 +174,11 @@ def generate(step: ca.Function, prefix: str, *, float32: bool = False) -> Genera
     real = "float" if float32 else "double"
     opts = {
         "with_header": True,
-        # intermediates in the caller's work array (the state struct), not in locals: the
-        # sampled controller's unrolled RK4 substeps have thousands, which GCC lays out
-        # as a 28 kB stack frame even at -O2 (docs/export.md)
-        "avoid_stack": True,
+        # scalar intermediates in locals: with the RK4 substep folded (written once) the
+        # largest stack frame is under 1 kB, and the code is faster and smaller than with
+        # them in the work array (avoid_stack, needed when the substeps were unrolled:
+        # GCC gave that a 28 kB frame); docs/export.md has the measurements
+        "avoid_stack": False,
         "casadi_real": real,
         "casadi_int": "int",
         "prefix": f"{name}_",

@@ -39,9 +39,9 @@ _FILES = {
 #: machine, quoted in every README.txt (docs/export.md has the measurement).
 MEASURED = (
     "For reference, wingctl's benchmarks/export_step.py measured the paper's design at\n"
-    "100 Hz (25 RK4 substeps per period) at 7.6 us per step in double and 15 us in float\n"
+    "100 Hz (25 RK4 substeps per period) at 7.0 us per step in double and 13 us in float\n"
     "(cc -O2, GCC 12, an x86-64 AMD EPYC core; float is slower there, docs/export.md),\n"
-    "against 220 us for the same step Function called from Python."
+    "against 250 us for the same step Function called from Python."
 )
 
 

@@ -87,8 +87,9 @@ class SampledController:
         (rad) and the updated estimate z+ as extra outputs.
     step_fold : casadi.Function
         :attr:`step` with the prediction kept as one RK4 substep folded ``substeps``
-        times (an MX Function; ``step`` is its expansion): what the C export
-        generates, the substep once in a loop.
+        times (an MX Function; :attr:`step` performs the same operations, unrolled,
+        bit for bit the same results).  The C export generates it: the substep
+        written once, called ``substeps`` times.
     p : ndarray
         The parameter vector of this design.
     p_slices : dict of str to (int, int)
@@ -344,7 +345,7 @@ def controller_step(
     rho = _spectral_radius(model, p, parts)
     n_sub = rk4_substeps(2.0 * rho, sampling.period_s)
     # one build function, two forms: SX (the fold expanded: fast calls in Python, AD) and
-    # the fold kept, the parameters baked in (one RK4 substep in a loop, for the C export)
+    # the fold kept, the parameters baked in (the RK4 substep once, for the C export)
     args = (model, sampling.period_s, n_sub, pi, ref, slices, p_vec.size)
     step_p = build_step(*args).expand()
     step_fold = folded_step(*args, values=p_vec)

@@ -1,6 +1,11 @@
 """The symbolic sampled step: the process model's equations, RK4, the update and the PI.
 
-See :mod:`wingctl.sampled.controller` for what one step does and why.
+See :mod:`wingctl.sampled.controller` for what one step does and why.  The
+prediction's RK4 substep is written once (:func:`rk4_substep`) and repeated by
+``Function.fold``; :func:`build_step` returns that MX Function, whose
+``expand()`` is the unrolled SX step Python evaluates and differentiates, and
+:func:`folded_step` the same with the parameters baked in, which the C export
+generates (the substep once, called n times: docs/export.md).
 """
 
 from __future__ import annotations

@@ -16,7 +16,7 @@ from wingctl.observers.ekf import steady_covariance
 def _linear(obs, z, P):
     """(f, h, A, C) of the observer's extended model, from its own definition."""
     info = obs.model.info
-    f, h, A, C = info["linear"](z, [P], info["process"].plant.param_values)
+    f, h, A, C = info["linear"](z, [P], info["process"].plant.param_values, info["leak_rate"])
     return (np.array(v, dtype=float) for v in (f, h, A, C))
 
 

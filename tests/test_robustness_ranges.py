@@ -72,6 +72,8 @@ def test_bounds_are_generous_around_the_papers_wing(f):
     m = f.metadata
     values = getattr(WingParams(), f.name)
     for v in values if isinstance(values, tuple) else (values,):
+        if m.get("inf_ok") and v == math.inf:
+            continue  # inf means "none" (T_alpha: no leak), accepted beside the range
         scaled = v if f.name in ANGLE_LIMITED | PHYSICALLY_BOUNDED else 10.0 * v
         assert m["lo"] <= scaled <= m["hi"], (f.name, v)
 

@@ -127,7 +127,7 @@ def error_dynamics(loop, x, alpha: float) -> tuple[np.ndarray, np.ndarray, np.nd
     P = _state(loop, x, "actuator", "P")
     _, _, A, C = (
         np.array(v, dtype=float)
-        for v in info["linear"](z, [P], info["process"].plant.param_values)
+        for v in info["linear"](z, [P], info["process"].plant.param_values, info["leak_rate"])
     )
     K = (S @ C.T).ravel() / info["R"]
     return A - np.outer(K, C.ravel()), K, S

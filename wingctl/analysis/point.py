@@ -25,6 +25,7 @@ import control as ct
 import numpy as np
 
 from ..blocks.base import resolve
+from ..blocks.eskin import eskin
 from ..params import WingParams
 from ..system import closed_loop, loop_model
 from .frequency import bandwidth
@@ -267,6 +268,10 @@ class Analyser:
         Which observer the loop has: ``"default"`` (the paper's, on the
         quasi-steady wing, whatever ``params.hydro`` is) or ``"unsteady"`` (the
         observer given the wing in water); see :func:`wingctl.system.gust_loop`.
+    eskin_scale : float
+        Scale g of the e-skin (``theta_meas = g theta``; 1: the ideal sensor).
+        The loops are built with it, so the operating point is the true one of
+        the miscalibrated loop (the estimate is biased there).
 
     Examples
     --------
@@ -284,10 +289,12 @@ class Analyser:
         Q=None,
         R: float | None = None,
         observer: str = "default",
+        eskin_scale: float = 1.0,
     ):
         self.params = resolve(params)
-        self.loop = closed_loop(self.params, Q=Q, R=R, observer=observer)
-        self.torn = torn_loop(self.params, Q, R, observer=observer)
+        sensor = {} if eskin_scale == 1.0 else {"sensor": eskin(self.params, scale=eskin_scale)}
+        self.loop = closed_loop(self.params, Q=Q, R=R, observer=observer, **sensor)
+        self.torn = torn_loop(self.params, Q, R, observer=observer, **sensor)
         self._model = loop_model(self.loop)
         obs = next(s for s in self.loop.syslist if s.model.info.get("role") == "observer")
         self.observer_info = obs.model.info

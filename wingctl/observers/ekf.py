@@ -58,14 +58,21 @@ __all__ = [
     "ekf_matrices",
     "ekf_model",
     "extended_linear",
+    "leak_rates",
     "observer",
     "steady_covariance",
     "wing_process",
 ]
 
 
-def _extended(model: ProcessModel, z, u_known, p_plant):
-    """(f(z, u), h(z, u)) of the extended model, as expressions of z."""
+def leak_rates(model: ProcessModel) -> np.ndarray:
+    """The leak rate 1/tau_d of each disturbance's model, 1/s (0: the paper's random walk)."""
+    return np.array([0.0 if math.isinf(t) else 1.0 / t for t in model.leak], dtype=float)
+
+
+def _extended(model: ProcessModel, z, u_known, p_plant, rate):
+    """(f(z, u), h(z, u)) of the extended model, as expressions of z; ``rate`` holds the
+    leak rate of each disturbance (a block parameter, so a new leak needs no rebuild)."""
     pl = model.plant
     n_p = len(pl.states)
     xp, d = z[:n_p], z[n_p:]
@@ -78,8 +85,7 @@ def _extended(model: ProcessModel, z, u_known, p_plant):
     u = ca.vertcat(*u)
     ones = ca.SX.ones(pl.m.numel())
     dx, y = ca.substitute([pl.dx, pl.y], [pl.x, pl.u, pl.m, pl.p], [xp, u, ones, p_plant])
-    rate = [0.0 if math.isinf(t) else 1.0 / t for t in model.leak]
-    f = ca.vertcat(dx, *[-r * d[i] for i, r in enumerate(rate)])
+    f = ca.vertcat(dx, *[-rate[i] * d[i] for i in range(len(model.disturbances))])
     return f, y[pl.output_names.index(model.measured)]
 
 
@@ -117,7 +123,7 @@ def ekf_model(
         z = ca.vertcat(*[v.x[e] for e in est])
         S6 = ca.vertcat(*[v.x[c] for c in cov])
         u_known = [v.u[k] for k in model.known]
-        f, h = _extended(model, z, u_known, v.p.plant)
+        f, h = _extended(model, z, u_known, v.p.plant, v.p.leak_rate)
         A = ca.jacobian(f, z)
         C = ca.jacobian(h, z)
         S = ca.SX(n, n)
@@ -145,13 +151,14 @@ def ekf_model(
         "estimates": est,
         "covariance": cov,
         "linear": extended_linear(model),
+        "leak_rate": leak_rates(model),
     }
     return define(
         name,
         inputs=inputs,
         outputs=[Signal(e, "", "estimate") for e in est],
         states=states,
-        params={"plant": p_plant, "Q": Qv, "inv_R": 1.0 / R},
+        params={"plant": p_plant, "Q": Qv, "inv_R": 1.0 / R, "leak_rate": leak_rates(model)},
         equations=eq,
         checks=[covariance_check, alpha_range_check],
         rest=lambda inputs, outputs: _rest(info, inputs),
@@ -162,13 +169,17 @@ def ekf_model(
 
 
 def extended_linear(model: ProcessModel) -> ca.Function:
-    """``lin(z, u_known, p_plant) -> (f, h, A, C)`` of the extended model."""
+    """``lin(z, u_known, p_plant, leak_rate) -> (f, h, A, C)`` of the extended model
+    (``leak_rate``: :func:`leak_rates`, 1/s)."""
     n = model.size
     z = ca.SX.sym("z", n)
     uk = ca.SX.sym("u", len(model.known))
     pp = ca.SX.sym("p", model.plant.param_values.size)
-    f, h = _extended(model, z, [uk[i] for i in range(len(model.known))], pp)
-    return ca.Function("ekf_linear", [z, uk, pp], [f, h, ca.jacobian(f, z), ca.jacobian(h, z)])
+    rate = ca.SX.sym("leak_rate", len(model.disturbances))
+    f, h = _extended(model, z, [uk[i] for i in range(len(model.known))], pp, rate)
+    return ca.Function(
+        "ekf_linear", [z, uk, pp, rate], [f, h, ca.jacobian(f, z), ca.jacobian(h, z)]
+    )
 
 
 def _rest(info: dict, inputs) -> np.ndarray:
@@ -180,7 +191,7 @@ def _rest(info: dict, inputs) -> np.ndarray:
     pp = model.plant.param_values
     z = _plant_guess(model, inputs)
     for _ in range(50):
-        f, h, A, C = (np.array(v, dtype=float) for v in lin(z, uk, pp))
+        f, h, A, C = (np.array(v, dtype=float) for v in lin(z, uk, pp, info["leak_rate"]))
         r = np.r_[f.ravel(), h.ravel() - y]
         J = np.vstack([A, C])
         dz = np.linalg.lstsq(J, -r, rcond=None)[0]
@@ -228,7 +239,9 @@ def ekf_matrices(obs: Block, estimate, known) -> tuple[np.ndarray, np.ndarray]:
     info = obs.model.info
     _, _, A, C = (
         np.array(v, dtype=float)
-        for v in info["linear"](estimate, known, info["process"].plant.param_values)
+        for v in info["linear"](
+            estimate, known, info["process"].plant.param_values, info["leak_rate"]
+        )
     )
     return A, C
 
@@ -237,7 +250,9 @@ def steady_covariance_at(info: dict, z, u_known) -> np.ndarray:
     """The CARE solution of an EKF (its ``model.info``) linearised at estimate z, inputs
     u_known: ``A S + S A^T + Q - S C^T C S / R = 0``."""
     pp = info["process"].plant.param_values
-    _, _, A, C = (np.array(v, dtype=float) for v in info["linear"](z, u_known, pp))
+    _, _, A, C = (
+        np.array(v, dtype=float) for v in info["linear"](z, u_known, pp, info["leak_rate"])
+    )
     R = np.array([[info["R"]]])
     S = scipy.linalg.solve_continuous_are(A.T, C.T.reshape(-1, 1), info["Q"], R)
     return 0.5 * (S + S.T)

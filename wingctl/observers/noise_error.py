@@ -63,7 +63,7 @@ from ..errors import ParameterError
 from ..model.statics import equilibrium_theta, trim
 from ..params import WingParams
 from .covariance import Q_FLOOR, check_covariances, guarded_q
-from .ekf import extended_linear, wing_process
+from .ekf import extended_linear, leak_rates, wing_process
 
 __all__ = ["NoiseErrorStats", "noise_error_stats", "positive"]
 
@@ -220,7 +220,7 @@ def noise_error_stats(
     lin = extended_linear(process)
     _, _, A, _ = (
         np.array(v, dtype=float)
-        for v in lin([theta, 0.0, alpha], [P_op], process.plant.param_values)
+        for v in lin([theta, 0.0, alpha], [P_op], process.plant.param_values, leak_rates(process))
     )
     S = scipy.linalg.solve_continuous_are(A.T, _C.T, Qf, np.array([[R]]))
     S = 0.5 * (S + S.T)

@@ -101,7 +101,7 @@ def _hydro(hydro: str) -> str:
 
 
 def wing_process(
-    params: WingParams, leak: float = math.inf, hydro: str = "quasi-steady"
+    params: WingParams, leak: float | None = None, hydro: str = "quasi-steady"
 ) -> ProcessModel:
     """The wing's process model: P known, alpha estimated, theta measured.
 
@@ -109,8 +109,9 @@ def wing_process(
     ----------
     params : WingParams
         The wing the observer believes in (its ``hydro`` field is not used).
-    leak : float
-        Time constant of alpha's model, s (inf: the paper's random walk).
+    leak : float, optional
+        Time constant T_alpha of alpha's model alpha' = -alpha / T_alpha, s (inf:
+        the paper's random walk); default ``params.T_alpha``.
     hydro : {"quasi-steady", "unsteady"}
         The hydrodynamics the observer believes: the paper's quasi-steady wing
         (Eq. extendedstate; default) or the wing in water with its lag states.
@@ -124,6 +125,7 @@ def wing_process(
     from ..blocks.wing import wing_model
 
     believed = params.replace(hydro=_hydro(hydro))
+    leak = params.T_alpha if leak is None else leak
     return ProcessModel(wing_model(believed), ("P",), ("alpha",), "theta", (leak,))
 
 

@@ -70,6 +70,15 @@ class DesignSpec:
     settling_time_max_s : float
         Longest settling time of the lift into that band after each +-5 deg
         step, s.
+    disk_margin_min : float
+        Smallest balanced disk margin alpha (skew 0) at every break, over the
+        envelope and the e-skin scale range (dimensionless; ``wingctl tune``).
+    eskin_scale_min, eskin_scale_max : float
+        The e-skin scale range the loop must stay stable for (dimensionless).
+    sample_rate_hz : float
+        Sample rate of the implemented observer and controller, Hz.
+    latency_s : float
+        Latency of the e-skin reading to the pressure command, s.
     """
 
     gust_rmse_ratio_max: float = _line(
@@ -126,6 +135,39 @@ class DesignSpec:
         "settling time of the lift into the band after each +-5 deg step",
         "faster than the bare actuator's own 2 % settling, ln(50) tau_p = 3.9 s: the loop "
         "must add speed, not only accuracy",
+    )  # fmt: skip
+
+    disk_margin_min: float = _line(
+        0.3, "", 0.0, 2.0,
+        "balanced disk margin at every break, envelope and e-skin scales",
+        "alpha = 0.3 tolerates a simultaneous gain change in [0.74, 1.35] and phase change "
+        "of +-17 deg at every frequency (Seiler, Packard and Gahinet, IEEE CSM 2020): "
+        "2.6 times the +-10 % e-skin scale in log gain, and the phase of an unmodelled "
+        "20 ms delay up to 15 rad/s",
+    )  # fmt: skip
+    eskin_scale_min: float = _line(
+        0.9, "", 0.0, 1.0,
+        "smallest e-skin scale the loop must tolerate",
+        "a capacitive e-skin's gain drifts by several percent with temperature, "
+        "hydration and creep of the silicone; 10 % is issue 12's target",
+    )  # fmt: skip
+    eskin_scale_max: float = _line(
+        1.1, "", 1.0, 10.0,
+        "largest e-skin scale the loop must tolerate",
+        "the same 10 % drift upwards (issue 12's target)",
+        lo_open=False,
+    )  # fmt: skip
+    sample_rate_hz: float = _line(
+        100.0, "Hz", 0.0, 1e6,
+        "sample rate of the implemented observer and controller",
+        "the paper's tuning assumes a 100 Hz e-skin (R = sigma^2 / f_s); issue 12's target",
+    )  # fmt: skip
+    latency_s: float = _line(
+        0.02, "s", 0.0, 1.0,
+        "latency of the e-skin reading to the pressure command",
+        "one sample of sensor read-out and one of computation at 100 Hz (issue 12's "
+        "target)",
+        lo_open=False,
     )  # fmt: skip
 
     def __post_init__(self) -> None:

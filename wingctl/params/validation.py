@@ -30,10 +30,13 @@ def param(
     choices=None,
     doc="",
     why="",
+    inf_ok=False,
 ):
     """A dataclass field carrying unit, source, valid range and TOML section.
 
     ``kind="choice"`` makes a string field that must be one of ``choices``.
+    ``inf_ok=True`` also accepts ``+inf`` beside the finite range ``[lo, hi]``: a
+    value meaning "none" (an infinite time constant: no leak), not a large number.
     ``why`` justifies the valid range ``[lo, hi]`` (shown by
     ``WingParams.describe()``): every real field has finite bounds, so a value
     far outside physical sense (a Young's modulus of 1e300 Pa) is refused by
@@ -52,6 +55,7 @@ def param(
         choices=tuple(choices) if choices is not None else None,
         doc=doc,
         why=why,
+        inf_ok=bool(inf_ok),
     )
     return field(default=default, metadata=meta)
 
@@ -69,7 +73,8 @@ def range_text(m: dict[str, Any]) -> str:
     def fmt(v: float) -> str:
         return "inf" if v == _INF else ("-inf" if v == -_INF else f"{v:g}")
 
-    return f"{lo_b}{fmt(lo)}, {fmt(hi)}{hi_b}"
+    text = f"{lo_b}{fmt(lo)}, {fmt(hi)}{hi_b}"
+    return text + " or inf" if m.get("inf_ok") else text
 
 
 def check_real(name: str, value: Any, m: dict[str, Any]) -> float:
@@ -78,6 +83,8 @@ def check_real(name: str, value: Any, m: dict[str, Any]) -> float:
         raise ParameterError(f"{name} must be a real number, got {value!r}")
     v = float(value)
     unit = f" {m['unit']}" if m["unit"] else ""
+    if v == _INF and m.get("inf_ok"):
+        return v
     if not math.isfinite(v):
         raise ParameterError(
             f"{name} = {value!r}{unit} is not finite; valid range {range_text(m)}"

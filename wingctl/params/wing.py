@@ -142,6 +142,13 @@ class WingParams:
         EKF measurement-noise covariance of the e-skin, rad^2 s (Sec. III-A).
         Valid (0, 1e4] rad^2 s: R = sigma^2/f_s of a noise std of pi rad (a
         half turn) sampled at 1 mHz is 9.9e3 rad^2 s.
+    T_alpha : float
+        Leak time constant of the observer's disturbance model, s:
+        alpha' = -alpha / T_alpha (docs/paper-notes.md L8).  The default inf is
+        the paper's random walk alpha' = 0 (Eq. extendedstate).  A finite leak
+        trades a steady estimation bias for much wider margins at the e-skin.
+        Not in the paper.  Valid (0, 1e6] s or inf: 1e6 s is no leak on any
+        gust time scale.
     hydro : {"quasi-steady", "unsteady"}
         Hydrodynamics of the wing.  "quasi-steady" is the paper's model (the
         lift and torque follow theta and alpha at once; no added mass).
@@ -257,6 +264,11 @@ class WingParams:
     R: float = param(1e-6, "rad^2 s", "Sec. III-A", 0, 1e4, lo_open=True, section="observer",
                      doc="EKF measurement noise covariance",
                      why="sigma^2/f_s of a noise std of pi rad sampled at 1 mHz is 9.9e3")
+    T_alpha: float = param(math.inf, "s", "wingctl (the paper: inf, alpha' = 0)", 0, 1e6,
+                           lo_open=True, inf_ok=True, section="observer",
+                           doc="leak time constant of the observer's alpha model",
+                           why="1e6 s (11 days) is no leak on any gust time scale; inf is "
+                           "the paper's random walk")
     # -- hydrodynamics (not in the paper: docs/paper-notes.md, H1-H8) ----------------------
     hydro: str = param("quasi-steady", "", "wingctl (the paper: quasi-steady)", kind="choice",
                        choices=("quasi-steady", "unsteady"), section="hydrodynamics",

@@ -177,6 +177,7 @@ def closed_loop(
     P_min: float | None = None,
     P_max: float | None = None,
     observer="default",
+    sensor=None,
     name: str = "closed_loop",
 ) -> ct.InterconnectedSystem:
     """The paper's gust-rejection loop (Fig. 6): observer, lift inversion and PI.
@@ -194,6 +195,9 @@ def closed_loop(
         ``"default"`` (the paper's observer, on the quasi-steady wing), ``"unsteady"``
         (the observer given the wing in water) or a Block; see
         :func:`wingctl.system.gust_loop`.
+    sensor : Block, optional
+        The curvature sensor; default the ideal ``eskin(params)`` (e.g.
+        ``eskin(params, scale=0.9)`` for a miscalibrated one).
     name : str
         System name.
 
@@ -230,6 +234,7 @@ def closed_loop(
         p,
         controller=[lift_inversion(p), pi_controller(p, dropout_fallback=True)],
         observer=observer,
+        sensor=sensor,
         Q=Q,
         R=R,
         P0=P0,

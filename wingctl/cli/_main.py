@@ -8,6 +8,8 @@ Exit status and stderr, for every command:
 - 2: bad input (a usage error, a value out of range, an unreachable trim, a
   malformed CSV or TOML file, a file that cannot be read or written, a
   failed simulation): exactly one line, ``wingctl: error: ...``.
+- 3: ``wingctl tune`` found no design meeting the spec: a result, not an
+  error (the binding constraint is printed, the front and figure written).
 - 1: an internal error (a bug): one line naming the exception; set the
   environment variable ``WINGCTL_DEBUG=1`` to get the traceback instead.
 - 130: interrupted (Ctrl-C), one line, within about half a second whatever
@@ -71,6 +73,7 @@ COMMANDS = (
     "report",
     "config",
     "calibrate",
+    "tune",
 )
 
 

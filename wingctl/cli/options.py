@@ -309,6 +309,17 @@ _TABLE = [
         metavar="N",
     ),
     NumericOption(
+        "--budget",
+        "designs the tuner evaluates",
+        "",
+        8,
+        100_000,
+        integer=True,
+        why="the screen and every disk-margin level of the refinement need a few designs; "
+        "each costs about 3 s on one core, so 100 000 take about two days on two cores",
+        metavar="N",
+    ),
+    NumericOption(
         "--png-page",
         "page of the report to write as PNG",
         "",

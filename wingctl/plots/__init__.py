@@ -15,6 +15,7 @@ from .layout import layout_problems
 from .margins import plot_break_margins
 from .model import plot_table_i
 from .montecarlo import plot_uncertainty
+from .pareto import plot_pareto_front
 from .scenarios import (
     plot_gust_sensitivity,
     plot_gusts,
@@ -52,6 +53,7 @@ __all__ = [
     "plot_observer_sweep",
     "plot_observer_test",
     "plot_observer_test_in_water",
+    "plot_pareto_front",
     "plot_sensitivities",
     "plot_steady_errors",
     "plot_steps",

@@ -14,13 +14,12 @@ depend on the backend or the number of workers.
 
 from __future__ import annotations
 
-import multiprocessing as mp
 import os
-import signal
 from collections.abc import Callable
 from typing import TYPE_CHECKING
 
 from ...params import WingParams
+from ..pool import local_map
 
 if TYPE_CHECKING:
     import pandas
@@ -50,32 +49,13 @@ def _run_chunk(args) -> tuple[int, list[dict]]:
         return start, run_rows(rows, params, dt)
 
 
-def _quiet_worker() -> None:
-    """Pool workers leave Ctrl-C to the parent, which terminates them."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-
-
 def _local(tasks, workers: int, tick: Callable[[int], None]):
-    if workers == 1:
-        for task in tasks:
-            res = _run_chunk(task)
-            tick(len(task[1]))
-            yield res
-        return
-    # the compiled loop is built here first; forked workers inherit it
-    _batch(tasks[0][2])
-    pool = mp.get_context("fork").Pool(workers, initializer=_quiet_worker)
-    try:
-        for res in pool.imap_unordered(_run_chunk, tasks):
-            tick(len(res[1]))
-            yield res
-        pool.close()
-    except BaseException:
-        # Ctrl-C (or any failure): queued chunks are dropped, running ones killed
-        pool.terminate()
-        raise
-    finally:
-        pool.join()
+    if workers > 1:
+        # the compiled loop is built here first; forked workers inherit it
+        _batch(tasks[0][2])
+    for res in local_map(_run_chunk, tasks, workers):
+        tick(len(res[1]))
+        yield res
 
 
 def _dask(tasks, client, tick: Callable[[int], None]):

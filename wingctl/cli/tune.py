@@ -42,7 +42,7 @@ def register(sub) -> None:
         help="gust set: a CSV with header t,alpha (s, rad); repeat for several "
         "(default: the paper's gusts)",
     )
-    add_numeric(p, "--budget", default=160)
+    add_numeric(p, "--budget", default=320)
     add_numeric(p, "--seed", default=0, what="seed of the Sobol screen (same seed, same result)")
     add_numeric(p, "--workers", default_text="the CPU count")
     p.add_argument(

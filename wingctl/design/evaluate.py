@@ -138,12 +138,33 @@ class Evaluation:
         """The constraint with the smallest slack."""
         return min(self.slacks, key=self.slacks.get)
 
-    def penalised(self, weight: float = 10.0, eskin_disk_min: float = 0.0) -> float:
-        """Objective plus ``weight`` times every violation (and the epsilon constraint
-        ``eskin_disk >= eskin_disk_min``), for unconstrained refinement."""
-        v = sum(max(0.0, -s) for s in self.slacks.values())
-        if eskin_disk_min > 0.0:
-            v += max(0.0, 1.0 - self.eskin_disk / eskin_disk_min)
+    @property
+    def relaxed_margin(self) -> float:
+        """The smallest slack of every constraint but the disk margins."""
+        v = [s for k, s in self.slacks.items() if not k.startswith("disk@")]
+        return min(v) if v else -math.inf
+
+    @property
+    def relaxed_feasible(self) -> bool:
+        """Every constraint but the disk margins met (the Pareto front's candidates)."""
+        return self.relaxed_margin >= 0.0 and math.isfinite(self.rmse_ratio)
+
+    @property
+    def disk_all(self) -> float:
+        """The smallest disk margin at any break, point and scale."""
+        v = [d[0] for k, d in self.details.items() if k.startswith("disk@")]
+        return min(v) if v else 0.0
+
+    def penalised(self, weight: float = 10.0, disk_min: float | None = None) -> float:
+        """Objective plus ``weight`` times every violation, for unconstrained refinement.
+
+        With ``disk_min`` the disk-margin constraints are replaced by the epsilon
+        constraint "smallest disk margin at every break >= disk_min"."""
+        if disk_min is None:
+            v = sum(max(0.0, -s) for s in self.slacks.values())
+        else:
+            v = sum(max(0.0, -s) for k, s in self.slacks.items() if not k.startswith("disk@"))
+            v += max(0.0, 1.0 - self.disk_all / disk_min) if disk_min > 0 else 0.0
         ratio = self.rmse_ratio if math.isfinite(self.rmse_ratio) else 10.0
         return ratio + weight * min(v, 1e3)
 
@@ -151,6 +172,9 @@ class Evaluation:
         """One sentence: the binding constraint, its value, bound and shortfall."""
         name = self.binding
         value, bound = self.details[name]
+        if name.startswith(("stable", "steady state")) and self.slacks[name] < 0:
+            what = "unstable" if name.startswith("stable") else "no unsaturated steady state"
+            return f"{name}: {what}"
         short = "meets" if self.slacks[name] >= 0 else "misses"
         return (
             f"{name}: {value:.4g} against {bound:.4g} ({short} it by "
@@ -256,11 +280,11 @@ class Evaluator:
 
     # -- constraints -----------------------------------------------------------------
     def envelope(self, design: WingParams) -> list[float]:
-        """The angles of attack analysed: both ends of the full-rejection range (moved
-        inside by :data:`END_FRACTION`) and 0, rad."""
+        """The angles of attack analysed: 0 and both ends of the full-rejection range
+        (moved inside by :data:`END_FRACTION`), rad."""
         lo, hi = full_rejection_range(design.F_ref, design)
         w = END_FRACTION * (hi - lo)
-        return [lo + w, 0.0, hi - w]
+        return [0.0, lo + w, hi - w]
 
     def constraints(self, design: WingParams):
         """(slacks, details, eskin_disk, steady_lift_error) of a design (module notes)."""
@@ -273,7 +297,7 @@ class Evaluator:
         def put(name, value, bound, slack):
             slacks[name], details[name] = float(slack), (float(value), float(bound))
 
-        scales = sorted({spec.eskin_scale_min, 1.0, spec.eskin_scale_max})
+        scales = sorted({spec.eskin_scale_min, 1.0, spec.eskin_scale_max}, key=lambda g: g != 1)
         an = Analyser(design)
         for a in self.envelope(design):
             try:
@@ -290,6 +314,9 @@ class Evaluator:
                 m = {at: break_margins(loop_transfer(lin, at), at) for at in ANALYSED_BREAKS}
                 stable = m["theta_meas"].stable
                 put(f"stable {where}", float(stable), 1.0, 1.0 if stable else -1.0)
+                if not stable and a == 0.0 and g == 1.0:
+                    # the nominal loop is unstable: nothing else is worth computing
+                    return slacks, details, 0.0, lift_err
                 for at, b in m.items():
                     d = b.disk_alpha if b.stable else 0.0
                     put(f"disk@{at} {where}", d, spec.disk_margin_min,

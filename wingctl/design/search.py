@@ -4,13 +4,14 @@
    cube of the design space (:mod:`scipy.stats.qmc`, seeded), each evaluated
    (:mod:`.evaluate`).
 2. **Refine**: the epsilon-constraint method traces the Pareto front of RMSE
-   ratio against e-skin disk margin: for each of :data:`N_LEVELS` levels eps
-   of the disk margin (from the spec's ``disk_margin_min`` up to the best
-   margin screened), Nelder-Mead with bounds (:func:`scipy.optimize.minimize`)
-   minimises the penalised objective (:meth:`Evaluation.penalised`: the ratio
-   plus 10 times every constraint violation and the shortfall below eps),
-   started from the screened point best at that level.  The remaining budget
-   is shared equally between levels.
+   ratio against e-skin disk margin.  For each of :data:`N_LEVELS` levels eps
+   of the disk margin (from a third of the spec's ``disk_margin_min`` up to the
+   best margin screened) and at the spec's own bound, Nelder-Mead with bounds
+   (:func:`scipy.optimize.minimize`) minimises the penalised objective
+   (:meth:`Evaluation.penalised`: the ratio plus 10 times every violation of the
+   other constraints and the shortfall of the smallest disk margin at any break
+   below eps), started from the screened point best at that level.  The
+   remaining budget is shared equally between levels.
 
 Every evaluated design is kept: the front (:func:`.pareto.pareto_mask`) is taken
 over all of them.  Tasks run in forked processes (:func:`wingctl.studies.pool.local_map`),
@@ -41,7 +42,7 @@ __all__ = ["N_LEVELS", "TuneResult", "tune"]
 N_LEVELS = 4
 
 #: Fraction of the budget spent on the Sobol screen.
-SCREEN_FRACTION = 0.6
+SCREEN_FRACTION = 0.5
 
 #: Edge of Nelder-Mead's initial simplex in the unit cube (a tenth of each knob's decades).
 SIMPLEX_STEP = 0.1
@@ -64,7 +65,9 @@ class TuneResult:
     closest : Evaluation
         The design with the largest smallest slack (nearest to feasible).
     front : ndarray of bool
-        Pareto mask over ``evaluations`` (the feasible designs; all when none is).
+        Pareto mask over ``evaluations`` of the designs meeting every constraint but
+        the disk margins (all designs when none does): RMSE ratio against e-skin
+        disk margin.
     seconds : float
         Wall time of the search, s.
     """
@@ -102,7 +105,7 @@ def _refine(args) -> list[Evaluation]:
     def f(u):
         e = ev.evaluate(u)
         seen.append(e)
-        return e.penalised(eskin_disk_min=eps)
+        return e.penalised(disk_min=eps)
 
     d = len(u0)
     simplex = [np.asarray(u0, float)]
@@ -128,19 +131,20 @@ def _refine(args) -> list[Evaluation]:
 
 
 def _levels(evals: list[Evaluation], base: float) -> list[float]:
-    top = max([e.eskin_disk for e in evals if e.feasible] or [base])
-    top = max(top, base)
-    return [float(v) for v in np.linspace(base, base + 0.9 * (top - base), N_LEVELS)]
+    """Disk-margin levels: below, at and above the spec's bound (up to the best screened)."""
+    top = max([e.disk_all for e in evals if e.relaxed_feasible] or [0.0])
+    hi = max(1.5 * base, 0.9 * top)
+    return [float(v) for v in np.linspace(base / 3.0, hi, N_LEVELS)] + [float(base)]
 
 
 def _start(evals: list[Evaluation], units: list[np.ndarray], eps: float) -> np.ndarray:
-    scores = [e.penalised(eskin_disk_min=eps) for e in evals]
+    scores = [e.penalised(disk_min=eps) for e in evals]
     return units[int(np.argmin(scores))]
 
 
 def tune(
     setting: Setting | None = None,
-    budget: int = 160,
+    budget: int = 320,
     seed: int = 0,
     workers: int = 1,
     *,
@@ -190,7 +194,8 @@ def tune(
     say(f"screen: {n_screen} designs, {n_ok} feasible ({time.perf_counter() - t0:.0f} s)")
     units = [space.to_unit(e.values) for e in screened]
     levels = _levels(screened, setting.spec.disk_margin_min)
-    maxfev = max(1, (budget - n_screen) // N_LEVELS)
+    levels = sorted(set(levels))
+    maxfev = max(1, (budget - n_screen) // len(levels))
     tasks = [(setting, _start(screened, units, eps), eps, maxfev) for eps in levels]
     refined: list[Evaluation] = []
     for part in local_map(_refine, tasks, workers, ordered=True):
@@ -203,7 +208,11 @@ def tune(
     feasible = [e for e in evals if e.feasible]
     chosen = min(feasible, key=lambda e: (e.rmse_ratio, -e.margin)) if feasible else None
     closest = max(evals, key=lambda e: (e.margin, -e.rmse_ratio))
-    # the front of the feasible designs; with none, of all (the trade-off still shows)
-    ratio = np.array([e.rmse_ratio if e.feasible or not feasible else math.nan for e in evals])
+    # the front of the designs meeting every constraint but the disk margins (the
+    # trade-off against the disk margin); with none, of all
+    any_relaxed = any(e.relaxed_feasible for e in evals)
+    ratio = np.array(
+        [e.rmse_ratio if e.relaxed_feasible or not any_relaxed else math.nan for e in evals]
+    )
     front = pareto_mask(ratio, [e.eskin_disk for e in evals])
     return TuneResult(setting, evals, paper, chosen, closest, front, time.perf_counter() - t0)

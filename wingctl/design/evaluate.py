@@ -44,29 +44,30 @@ import warnings
 from dataclasses import dataclass, field
 from functools import lru_cache
 
-import control as ct
 import numpy as np
 
 from ..analysis import Analyser
-from ..analysis.break_sweep import ANALYSED_BREAKS
-from ..analysis.point import loop_transfer
-from ..analysis.robust import break_margins
 from ..disturbances.gusts import PAPER_GUSTS
 from ..errors import OperatingPointError, SimulationError, UnreachableLiftError, WingctlWarning
-from ..model.lift import lift_force
-from ..model.statics import full_rejection_range
 from ..observers.covariance import covariance_to_states
 from ..params import WingParams
 from ..params.spec import DesignSpec
 from ..sim import Simulator, simulate
 from ..system import closed_loop, constant_pressure_loop, loop_model, trim_state
+from .constraints import END_FRACTION, envelope_alphas, eskin_gain, margin_constraints
 from .space import DesignSpace
 
-__all__ = ["END_FRACTION", "Evaluation", "Evaluator", "Setting", "eskin_gain", "evaluator"]
-
-#: How far inside each end of the full-rejection range the envelope's end points sit,
-#: as a fraction of its width (the ends themselves trim at a pressure limit).
-END_FRACTION = 0.05
+__all__ = [
+    "END_FRACTION",
+    "Evaluation",
+    "Evaluator",
+    "Setting",
+    "envelope_alphas",
+    "eskin_gain",
+    "evaluator",
+    "loop_parameters",
+    "margin_constraints",
+]
 
 #: Grid of the paper's gusts, s (that of ``gust_study``, whose ratio is 0.665).
 GUST_DT = 0.01
@@ -182,20 +183,6 @@ class Evaluation:
         )
 
 
-def eskin_gain(lin: ct.StateSpace, g: float) -> ct.StateSpace:
-    """A torn loop's linearisation with a gain g on the e-skin reading (its
-    ``theta_meas`` output row times g): the small-signal e-skin scale error."""
-    i = list(lin.output_labels).index("theta_meas")
-    C, D = np.array(lin.C, dtype=float), np.array(lin.D, dtype=float)
-    C[i] *= g
-    D[i] *= g
-    return ct.ss(
-        lin.A, lin.B, C, D,
-        inputs=lin.input_labels, outputs=lin.output_labels, states=lin.state_labels,
-        name=lin.name,
-    )  # fmt: skip
-
-
 def _set(lm, p: np.ndarray, block: str, name: str, value) -> None:
     a0 = lm.param_slices[lm.index(block)][0]
     for n, a, b in lm.block(block).param_slices:
@@ -205,11 +192,25 @@ def _set(lm, p: np.ndarray, block: str, name: str, value) -> None:
     raise KeyError(f"block {block!r} has no parameter {name!r}")
 
 
-def _slack_lower(value: float, bound: float) -> float:
-    """value/bound - 1 for a lower bound (inf if the bound is 0)."""
-    if bound <= 0.0:
-        return math.inf if value >= 0.0 else -1.0
-    return float(value / bound - 1.0) if math.isfinite(value) else math.inf
+def loop_parameters(lm, design: WingParams) -> np.ndarray:
+    """A closed loop's parameter vector (:func:`wingctl.system.loop_model`) with a
+    design's knobs: the PI gains, the observer's Q, 1/R and leak rate.
+
+    The loop is not rebuilt: a compiled simulator takes the vector as it is
+    (:meth:`wingctl.sim.Simulator.integrate`, ``params``)."""
+    roles = {b.info.get("role"): n for n, b in zip(lm.names, lm.blocks, strict=True)}
+    obs = roles["observer"]
+    ctrl = next(
+        n for n, b in zip(lm.names, lm.blocks, strict=True)
+        if "kp" in [s[0] for s in b.param_slices]
+    )  # fmt: skip
+    pv = lm.p0.copy()
+    _set(lm, pv, ctrl, "kp", design.kp)
+    _set(lm, pv, ctrl, "ki", design.ki)
+    _set(lm, pv, obs, "Q", covariance_to_states(design.Q))
+    _set(lm, pv, obs, "inv_R", 1.0 / design.R)
+    _set(lm, pv, obs, "leak_rate", 0.0 if math.isinf(design.T_alpha) else 1.0 / design.T_alpha)
+    return pv
 
 
 class Evaluator:
@@ -228,14 +229,6 @@ class Evaluator:
         self.loop = closed_loop(p)
         self.lm = loop_model(self.loop)
         self.sim = Simulator(self.lm, rtol=1e-6)
-        self._obs = next(
-            n for n, b in zip(self.lm.names, self.lm.blocks, strict=True)
-            if b.info.get("role") == "observer"
-        )  # fmt: skip
-        self._ctrl = next(
-            n for n, b in zip(self.lm.names, self.lm.blocks, strict=True)
-            if "kp" in [s[0] for s in b.param_slices]
-        )  # fmt: skip
         self.sse_constant = [self._constant_pressure_sse(t, a) for t, a in self.gusts]
 
     # -- objective -------------------------------------------------------------------
@@ -249,14 +242,7 @@ class Evaluator:
 
     def param_vector(self, design: WingParams) -> np.ndarray:
         """The compiled loop's parameter vector for a design's knobs."""
-        lm, pv = self.lm, self.lm.p0.copy()
-        _set(lm, pv, self._ctrl, "kp", design.kp)
-        _set(lm, pv, self._ctrl, "ki", design.ki)
-        _set(lm, pv, self._obs, "Q", covariance_to_states(design.Q))
-        _set(lm, pv, self._obs, "inv_R", 1.0 / design.R)
-        rate = 0.0 if math.isinf(design.T_alpha) else 1.0 / design.T_alpha
-        _set(lm, pv, self._obs, "leak_rate", rate)
-        return pv
+        return loop_parameters(self.lm, design)
 
     def rmse_ratio(self, design: WingParams) -> float:
         """Pooled controlled / constant-pressure lift RMSE on the gust set (inf: a run
@@ -279,64 +265,9 @@ class Evaluator:
         return math.sqrt(sse / sum(self.sse_constant))
 
     # -- constraints -----------------------------------------------------------------
-    def envelope(self, design: WingParams) -> list[float]:
-        """The angles of attack analysed: 0 and both ends of the full-rejection range
-        (moved inside by :data:`END_FRACTION`), rad."""
-        lo, hi = full_rejection_range(design.F_ref, design)
-        w = END_FRACTION * (hi - lo)
-        return [0.0, lo + w, hi - w]
-
     def constraints(self, design: WingParams):
-        """(slacks, details, eskin_disk, steady_lift_error) of a design (module notes)."""
-        spec = self.setting.spec
-        need_delay = spec.latency_s + 0.5 / spec.sample_rate_hz + spec.delay_margin_min_s
-        slacks: dict[str, float] = {}
-        details: dict[str, tuple[float, float]] = {}
-        eskin_disk, lift_err = math.inf, 0.0
-
-        def put(name, value, bound, slack):
-            slacks[name], details[name] = float(slack), (float(value), float(bound))
-
-        scales = sorted({spec.eskin_scale_min, 1.0, spec.eskin_scale_max}, key=lambda g: g != 1)
-        an = Analyser(design)
-        for a in self.envelope(design):
-            try:
-                res = an.analyse(design.F_ref, a)
-            except (UnreachableLiftError, OperatingPointError):
-                put(f"steady state a={a:+.3f}", 0.0, 1.0, -1.0)
-                continue
-            lift_err = max(
-                lift_err, abs(float(lift_force(res.op.theta, a, design)) - design.F_ref)
-            )
-            for g in scales:
-                where = f"a={a:+.3f} g={g:g}"
-                lin = eskin_gain(res.torn, g)
-                m = {at: break_margins(loop_transfer(lin, at), at) for at in ANALYSED_BREAKS}
-                stable = m["theta_meas"].stable
-                put(f"stable {where}", float(stable), 1.0, 1.0 if stable else -1.0)
-                if not stable and a == 0.0 and g == 1.0:
-                    # the nominal loop is unstable: nothing else is worth computing
-                    return slacks, details, 0.0, lift_err
-                for at, b in m.items():
-                    d = b.disk_alpha if b.stable else 0.0
-                    put(f"disk@{at} {where}", d, spec.disk_margin_min,
-                        _slack_lower(d, spec.disk_margin_min))  # fmt: skip
-                    tau = b.delay_margin_s if b.stable else 0.0
-                    put(f"delay@{at} {where}", tau, need_delay, _slack_lower(tau, need_delay))
-                    if at == "theta_meas":
-                        eskin_disk = min(eskin_disk, d)
-                if g == 1.0:
-                    lo, hi = m["theta_meas"].gain_range
-                    ok = stable and math.isfinite(lo)
-                    s_lo = (
-                        (spec.eskin_scale_min / lo - 1.0 if lo > 0 else math.inf) if ok else -1.0
-                    )
-                    s_hi = hi / spec.eskin_scale_max - 1.0 if ok else -1.0
-                    put(f"gain range low@theta_meas a={a:+.3f}", lo, spec.eskin_scale_min, s_lo)
-                    put(f"gain range high@theta_meas a={a:+.3f}", hi, spec.eskin_scale_max, s_hi)
-        if not math.isfinite(eskin_disk):
-            eskin_disk = 0.0
-        return slacks, details, eskin_disk, lift_err
+        """:func:`margin_constraints` of a design against this setting's spec."""
+        return margin_constraints(design, self.setting.spec)
 
     def static_scales(self, design: WingParams) -> dict[float, str]:
         """Whether the loop with a truly miscalibrated e-skin (scale g at both ends of the

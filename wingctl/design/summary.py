@@ -12,7 +12,7 @@ from ..analysis.break_sweep import ANALYSED_BREAKS
 from .evaluate import Evaluation
 from .search import TuneResult
 
-__all__ = ["front_table", "result_json", "text_lines", "tuned_toml", "worst"]
+__all__ = ["front_lines", "front_table", "result_json", "text_lines", "tuned_toml", "worst"]
 
 
 def worst(e: Evaluation, kind: str, at: str) -> tuple[float, float]:
@@ -113,8 +113,8 @@ def text_lines(r: TuneResult, static: dict | None = None) -> list[str]:
             f"{1e3 * worst(shown, 'delay', at)[0]:>12.1f}"
         )
     (plo, phi), (tlo, thi) = gain_range(r.paper), gain_range(shown)
-    out.append(f"{'e-skin gain range at alpha = 0':<34}{f'[{plo:.3g}, {phi:.3g}]':>12}"
-               f"{f'[{tlo:.3g}, {thi:.3g}]':>12}")  # fmt: skip
+    out.append(f"{'e-skin gain range at alpha = 0':<34}{f'[{plo:.3g}, {phi:.3g}]':>14}"
+               f"{f'[{tlo:.3g}, {thi:.3g}]':>14}")  # fmt: skip
     out.append(
         f"{'steady lift error, max (mN)':<34}{1e3 * r.paper.steady_lift_error_N:>12.2f}"
         f"{1e3 * shown.steady_lift_error_N:>12.2f}"
@@ -132,6 +132,30 @@ def text_lines(r: TuneResult, static: dict | None = None) -> list[str]:
     else:
         out.append(f"binding constraint of the tuned design: {r.chosen.describe_binding()}")
     out.append(f"the paper's design: {r.paper.describe_binding()}")
+    out += front_lines(r)
+    return out
+
+
+def front_lines(r: TuneResult, limit: int = 20) -> list[str]:
+    """The Pareto front as a text table, by increasing e-skin disk margin."""
+    idx = [int(i) for i in np.flatnonzero(r.front)]
+    idx.sort(key=lambda i: r.evaluations[i].eskin_disk)
+    if not idx:
+        return ["Pareto front: empty (no design has a finite RMSE ratio)"]
+    names = list(r.evaluations[idx[0]].values)
+    out = [
+        f"Pareto front ({len(idx)} designs; all but the disk margins met"
+        + ("" if any(r.evaluations[i].relaxed_feasible for i in idx) else ": none, all shown")
+        + "):",
+        f"{'disk':>7}{'ratio':>8}{'ok':>4}" + "".join(f"{n:>12}" for n in names),
+    ]
+    step = max(1, -(-len(idx) // limit))
+    for i in idx[::step]:
+        e = r.evaluations[i]
+        out.append(
+            f"{e.eskin_disk:7.3f}{e.rmse_ratio:8.4f}{'yes' if e.feasible else 'no':>4}"
+            + "".join(f"{e.values[n]:12.4g}" for n in names)
+        )
     return out
 
 

@@ -142,7 +142,7 @@ class DesignSpec:
         "balanced disk margin at every break, envelope and e-skin scales",
         "alpha = 0.3 tolerates a simultaneous gain change in [0.74, 1.35] and phase change "
         "of +-17 deg at every frequency (Seiler, Packard and Gahinet, IEEE CSM 2020): "
-        "2.6 times the +-10 % e-skin scale in log gain, and the phase of an unmodelled "
+        "about 3 times the +-10 % e-skin scale in log gain, and the phase of an unmodelled "
         "20 ms delay up to 15 rad/s",
     )  # fmt: skip
     eskin_scale_min: float = _line(

@@ -144,6 +144,14 @@ def test_ctrl_c_stops_a_monte_carlo_batch_and_its_workers(tmp_path, group):
     _check(*res, tmp_path, [])
 
 
+def test_ctrl_c_stops_a_tune_and_its_workers(tmp_path):
+    # 4 s after tune() is entered the Sobol screen runs in its process pool
+    out = tmp_path / "t.toml"
+    argv = ["tune", "--workers", "2", "--budget", "400", "-o", str(out)]
+    res = _interrupt(tmp_path, "wingctl.design:tune", argv, 4.0)
+    _check(*res, tmp_path, [])
+
+
 def test_ctrl_c_stops_the_report(tmp_path):
     out = tmp_path / "r.pdf"
     argv = ["report", "-o", str(out), "--png", str(tmp_path / "p1.png")]

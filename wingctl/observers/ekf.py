@@ -20,9 +20,9 @@ is the pressure) is symmetric, so only its upper triangle is integrated
 
 A missing measurement (an e-skin dropout) switches the correction off: the
 estimate and covariance are predicted only.  During a dropout alpha_hat is
-frozen (its model is alpha' = 0; with a leak it decays at 1/T_alpha) and Sigma grows (Sigma_22 at rate Q_22); the
-first measurement after the gap is weighted by the grown covariance, so the
-estimate re-converges fast.
+frozen (its model is alpha' = 0; with a leak it decays at 1/T_alpha) and Sigma
+grows (Sigma_22 at rate Q_22); the first measurement after the gap is weighted
+by the grown covariance, so the estimate re-converges fast.
 
 Covariance health: the Riccati flow keeps Sigma positive definite in exact
 arithmetic (on the boundary, u^T Sigma' u = u^T Q u >= 0 for a null vector

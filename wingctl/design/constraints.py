@@ -92,7 +92,7 @@ def margin_constraints(design: WingParams, spec: DesignSpec):
             lin = eskin_gain(res.torn, g)
             m = {at: break_margins(loop_transfer(lin, at), at) for at in ANALYSED_BREAKS}
             stable = m["theta_meas"].stable
-            put(f"stable {where}", float(stable), 1.0, 1.0 if stable else -1.0)
+            put(f"stable {where}", float(stable), 1.0, math.inf if stable else -1.0)
             if not stable and a == 0.0 and g == 1.0:
                 # the nominal loop is unstable: nothing else is worth computing
                 return slacks, details, 0.0, lift_err

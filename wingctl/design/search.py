@@ -5,8 +5,8 @@
    (:mod:`.evaluate`).
 2. **Refine**: the epsilon-constraint method traces the Pareto front of RMSE
    ratio against e-skin disk margin.  For each of :data:`N_LEVELS` levels eps
-   of the disk margin (from a third of the spec's ``disk_margin_min`` up to the
-   best margin screened) and at the spec's own bound, Nelder-Mead with bounds
+   of the disk margin (from a third of the spec's ``disk_margin_min`` up to 1.5 to
+   2 times it, as far as the screen reached) and at the spec's own bound, Nelder-Mead with bounds
    (:func:`scipy.optimize.minimize`) minimises the penalised objective
    (:meth:`Evaluation.penalised`: the ratio plus 10 times every violation of the
    other constraints and the shortfall of the smallest disk margin at any break
@@ -133,7 +133,7 @@ def _refine(args) -> list[Evaluation]:
 def _levels(evals: list[Evaluation], base: float) -> list[float]:
     """Disk-margin levels: below, at and above the spec's bound (up to the best screened)."""
     top = max([e.disk_all for e in evals if e.relaxed_feasible] or [0.0])
-    hi = max(1.5 * base, 0.9 * top)
+    hi = max(1.5 * base, min(0.9 * top, 2.0 * base))  # the front near the spec matters
     return [float(v) for v in np.linspace(base / 3.0, hi, N_LEVELS)] + [float(base)]
 
 

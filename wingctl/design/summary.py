@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from ..analysis.break_sweep import ANALYSED_BREAKS
+from ..params import WingParams
 from .evaluate import Evaluation
 from .search import TuneResult
 
@@ -22,6 +23,17 @@ def worst(e: Evaluation, kind: str, at: str) -> tuple[float, float]:
     if not rows:
         return math.nan, math.nan
     return min(rows, key=lambda r: r[0])
+
+
+def per_scale(e: Evaluation, kind: str, at: str) -> dict[float, float]:
+    """The smallest value of a constraint kind at one break over the envelope, per e-skin
+    gain g (the ``g=`` of the constraint names)."""
+    out: dict[float, float] = {}
+    for k, (v, _) in e.details.items():
+        if k.startswith(f"{kind}@{at} ") and " g=" in k:
+            g = float(k.rsplit("g=", 1)[1])
+            out[g] = min(out.get(g, math.inf), v)
+    return dict(sorted(out.items()))
 
 
 def gain_range(e: Evaluation) -> tuple[float, float]:
@@ -90,13 +102,14 @@ def text_lines(r: TuneResult, static: dict | None = None) -> list[str]:
     need = spec.latency_s + 0.5 / spec.sample_rate_hz + spec.delay_margin_min_s
     shown = r.chosen if r.chosen is not None else r.closest
     label = "tuned" if r.chosen is not None else "closest"
+    base = "paper" if r.setting.params == WingParams() else "base"
     out = [
         f"{len(r.evaluations)} designs in {r.seconds:.0f} s, {int(r.feasible.sum())} feasible "
         f"(spec: disk margin >= {spec.disk_margin_min:g}, delay margin >= {1e3 * need:.1f} ms "
         f"= latency {1e3 * spec.latency_s:g} + ZOH {1e3 * 0.5 / spec.sample_rate_hz:g} + "
         f"{1e3 * spec.delay_margin_min_s:g} ms, e-skin scale in [{spec.eskin_scale_min:g}, "
         f"{spec.eskin_scale_max:g}])",
-        f"{'':<34}{'paper':>12}{label:>12}",
+        f"{'':<34}{base:>12}{label:>12}",
     ]
     pv, tv = r.paper.values, shown.values
     for k in tv:
@@ -119,6 +132,14 @@ def text_lines(r: TuneResult, static: dict | None = None) -> list[str]:
         f"{'steady lift error, max (mN)':<34}{1e3 * r.paper.steady_lift_error_N:>12.2f}"
         f"{1e3 * shown.steady_lift_error_N:>12.2f}"
     )
+    out.append(f"{label} design per e-skin gain g (min over the envelope), disk / delay ms:")
+    for g in per_scale(shown, "disk", "theta_meas"):
+        cells = [
+            f"{at} {per_scale(shown, 'disk', at).get(g, math.nan):.3f} / "
+            f"{1e3 * per_scale(shown, 'delay', at).get(g, math.nan):.0f}"
+            for at in ANALYSED_BREAKS
+        ]
+        out.append(f"  g = {g:g}: " + ", ".join(cells))
     if static:
         out.append(
             "true e-skin scale error, steady state at alpha = 0: "
@@ -131,7 +152,7 @@ def text_lines(r: TuneResult, static: dict | None = None) -> list[str]:
         )
     else:
         out.append(f"binding constraint of the tuned design: {r.chosen.describe_binding()}")
-    out.append(f"the paper's design: {r.paper.describe_binding()}")
+    out.append(f"the {base} design: {r.paper.describe_binding()}")
     out += front_lines(r)
     return out
 

@@ -5,13 +5,13 @@
    (:mod:`.evaluate`).
 2. **Refine**: the epsilon-constraint method traces the Pareto front of RMSE
    ratio against e-skin disk margin.  For each of :data:`N_LEVELS` levels eps
-   of the disk margin (from a third of the spec's ``disk_margin_min`` up to 1.5 to
-   2 times it, as far as the screen reached) and at the spec's own bound, Nelder-Mead with bounds
-   (:func:`scipy.optimize.minimize`) minimises the penalised objective
-   (:meth:`Evaluation.penalised`: the ratio plus 10 times every violation of the
-   other constraints and the shortfall of the smallest disk margin at any break
-   below eps), started from the screened point best at that level.  The
-   remaining budget is shared equally between levels.
+   of the disk margin (from a third of the spec's ``disk_margin_min`` up to 1.5
+   to 2 times it, as far as the screen reached) and at the spec's own bound,
+   Nelder-Mead with bounds (:func:`scipy.optimize.minimize`) minimises the
+   penalised objective (:meth:`Evaluation.penalised`: the ratio plus 10 times
+   every violation of the other constraints and the shortfall of the smallest
+   disk margin at any break below eps), started from the screened point best at
+   that level.  The remaining budget is shared equally between levels.
 
 Every evaluated design is kept: the front (:func:`.pareto.pareto_mask`) is taken
 over all of them.  Tasks run in forked processes (:func:`wingctl.studies.pool.local_map`),

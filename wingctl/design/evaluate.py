@@ -224,21 +224,11 @@ class Evaluator:
 
     def __init__(self, setting: Setting) -> None:
         self.setting = setting
-        p = setting.params
         self.gusts = _gusts(setting.alpha_files)
-        self.loop = closed_loop(p)
-        self.lm = loop_model(self.loop)
-        self.sim = Simulator(self.lm, rtol=1e-6)
-        self.sse_constant = [self._constant_pressure_sse(t, a) for t, a in self.gusts]
+        self.loop, self.lm, self.sim = _compiled(setting.params)
+        self.sse_constant = _constant_sse(setting.params, setting.alpha_files)
 
     # -- objective -------------------------------------------------------------------
-    def _constant_pressure_sse(self, t, alpha) -> float:
-        p = self.setting.params
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", WingctlWarning)
-            r = simulate(constant_pressure_loop(p), t, {"alpha": alpha}, "trim")
-        F = np.asarray(r.outputs[list(r.output_labels).index("F_l")])
-        return float(np.sum((F - p.F_ref) ** 2))
 
     def param_vector(self, design: WingParams) -> np.ndarray:
         """The compiled loop's parameter vector for a design's knobs."""
@@ -315,6 +305,29 @@ def _gusts(files: tuple[str, ...]) -> list[tuple[np.ndarray, np.ndarray]]:
         d = read_time_series(f, "alpha")
         out.append((np.asarray(d["t"], float), np.asarray(d["alpha"], float)))
     return out
+
+
+@lru_cache(maxsize=2)
+def _compiled(params: WingParams):
+    """(loop, loop model, compiled simulator) of a wing's closed loop, built once per
+    process (a memo of a pure construction)."""
+    loop = closed_loop(params)
+    lm = loop_model(loop)
+    return loop, lm, Simulator(lm, rtol=1e-6)
+
+
+@lru_cache(maxsize=4)
+def _constant_sse(params: WingParams, files: tuple[str, ...]) -> tuple[float, ...]:
+    """Sum of squared lift errors at constant pressure, N^2, per gust file (it does not
+    depend on the design: computed once)."""
+    out = []
+    for t, alpha in _gusts(files):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", WingctlWarning)
+            r = simulate(constant_pressure_loop(params), t, {"alpha": alpha}, "trim")
+        F = np.asarray(r.outputs[list(r.output_labels).index("F_l")])
+        out.append(float(np.sum((F - params.F_ref) ** 2)))
+    return tuple(out)
 
 
 @lru_cache(maxsize=2)

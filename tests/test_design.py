@@ -1,5 +1,6 @@
 """The tuner (wingctl.design, ``wingctl tune``): space, Pareto set, evaluation, search, CLI."""
 
+import json
 import math
 
 import numpy as np
@@ -178,3 +179,20 @@ def test_bad_input_exits_2_with_one_line(tmp_path, capsys, argv, fragment):
     err = capsys.readouterr().err
     assert status == 2 and len(err.strip().splitlines()) == 1 and fragment in err, err
     assert not (tmp_path / "t.toml").exists()
+
+
+def test_the_shipped_tuned_example_meets_the_spec_it_claims(capsys):
+    # examples/tuned_100hz.toml: written by the default `wingctl tune`; its [spec] is the
+    # default one (100 Hz, 20 ms, e-skin scale [0.9, 1.1], disk margin 0.3)
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "examples" / "tuned_100hz.toml"
+    params, spec = WingParams.from_toml(path), DesignSpec.from_toml(path)
+    assert spec == DesignSpec() and math.isfinite(params.T_alpha)
+    slacks, _, disk, _ = margin_constraints(params, spec)
+    assert min(slacks.values()) >= 0.0, min(slacks, key=slacks.get)
+    assert disk >= spec.disk_margin_min
+    # every command takes it: the linear analysis, for one
+    assert main(["analyse", "--config", str(path), "--json"]) == 0
+    poles = json.loads(capsys.readouterr().out)["closed_loop_poles"]
+    assert max(re for re, _ in poles) < 0.0

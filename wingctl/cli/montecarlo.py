@@ -9,6 +9,7 @@ import math
 from ._main import add_config, add_hydro, load_params
 from .options import add_numeric
 from .outputs import add_force, add_output
+from .sampling import add_sampling, describe, sampling_from
 
 
 def register(sub) -> None:
@@ -21,6 +22,7 @@ def register(sub) -> None:
     add_numeric(p, "--dt", default=0.02)
     add_config(p, "nominal wing configuration, TOML")
     add_hydro(p)
+    add_sampling(p)
     p.add_argument(
         "--from-calibration",
         action="append",
@@ -32,7 +34,12 @@ def register(sub) -> None:
     )
     p.add_argument("--json", action="store_true", help="print JSON {n, seed, summary, runs}")
     add_output(
-        p, "-o", "--output", dest="output", metavar="OUT.csv", help="write every run as CSV"
+        p,
+        "-o",
+        "--output",
+        dest="output",
+        metavar="OUT.csv",
+        help=HELP_OUTPUT,
     )
     add_force(p)
     p.add_argument(
@@ -132,16 +139,64 @@ def _client(address: str):
         ) from None
 
 
-def run(args) -> int:
+HELP_OUTPUT = (
+    "write every run as CSV, opened by a comment block (TOML after '# '): wingctl's version, "
+    "the configuration's SHA-256, the seed, the settings and each column's unit "
+    "(wingctl.io.read_provenance reads it; pandas: comment='#')"
+)
+
+#: Units of the Monte Carlo columns that are not WingParams fields.
+COLUMN_UNITS = {
+    "run": "",
+    "amplitude": "rad",
+    "duration": "s",
+    "eskin_scale": "",
+    "eskin_bias": "rad",
+    "stable": "bool",
+    "lift_rmse": "N",
+    "lift_peak_error": "N",
+    "alpha_hat_rmse": "rad",
+    "alpha_hat_peak_error": "rad",
+    "saturation_time": "s",
+    "error": "text (empty when the run succeeded)",
+}
+
+
+def _provenance(args, p, df, spec) -> dict:
+    """The comment block of ``-o``: version, configuration, seed, settings, column units."""
+    import dataclasses
+
+    from ..provenance import config_sha256, wingctl_version
+
+    fields = {f.name: f.metadata.get("unit", "") for f in dataclasses.fields(p)}
+    units = {c: COLUMN_UNITS.get(c, fields.get(c, "")) for c in ["run", *df.columns]}
+    rec = {
+        "title": "wingctl montecarlo output: one row per run, SI units, angles in rad",
+        "wingctl_version": wingctl_version(),
+        "command": "montecarlo",
+        "config": p.name,
+        "config_file": "" if args.config is None else str(args.config),
+        "config_sha256": config_sha256(p),
+        "hydro": p.hydro,
+        "n": int(args.n),
+        "seed": int(args.seed),
+        "dt_s": float(args.dt),
+        "from_calibration": [str(x) for x in args.from_calibration or []],
+        "scheduler": str(args.scheduler or "local"),
+        "units": units,
+    }
+    if spec is not None:
+        rec["refused_draws"] = float(df.attrs.get("refused", 0.0))
+    rec.update(describe(args, df.attrs.get("sampling")))
+    return rec
+
+
+def _continuous(args, p, spec, eskin):
     from ..studies.montecarlo import montecarlo
 
-    p = load_params(args.config, args)
-    spec = None
-    if args.from_calibration:
-        spec, p = _calibrated(args, p)
     client = _client(args.scheduler) if args.scheduler else None
     try:
-        df = montecarlo(
+        return montecarlo(
             args.n,
             params=p,
             uncertainty=spec,
@@ -151,15 +206,51 @@ def run(args) -> int:
             progress=args.progress,
             backend="dask" if client is not None else "local",
             client=client,
+            eskin=eskin,
         )
     finally:
         if client is not None:
             client.close()
+
+
+def run(args) -> int:
+    p = load_params(args.config, args)
+    spec = None
+    if args.from_calibration:
+        spec, p = _calibrated(args, p)
+    sampling = sampling_from(args, p)
+    eskin = (args.eskin_scale, args.eskin_bias)
+    if eskin == (1.0, 0.0):
+        eskin = None
+    if sampling is not None:
+        if args.scheduler or args.workers not in (None, 1):
+            raise ValueError(
+                "--sample-rate runs the sampled loop in this process: no --scheduler or --workers"
+            )
+        from ..sampled.montecarlo import sampled_montecarlo
+
+        g, b = eskin or (1.0, 0.0)
+        df = sampled_montecarlo(
+            args.n,
+            sampling,
+            params=p,
+            uncertainty=spec,
+            seed=args.seed,
+            dt=args.dt,
+            eskin_scale=g,
+            eskin_bias=b,
+        )
+    else:
+        df = _continuous(args, p, spec, eskin)
     if args.output:
         from ..files import atomic_write
+        from ..provenance import comment_block
 
+        block = comment_block(_provenance(args, p, df, spec))
         with atomic_write(args.output) as tmp:
-            df.to_csv(tmp)
+            with open(tmp, "w", encoding="utf-8", newline="") as f:
+                f.write(block)
+                df.to_csv(f)
     summary = _summary(df)
     if args.json:
         runs = [
@@ -171,6 +262,8 @@ def run(args) -> int:
             out["calibrated"] = {**spec.calibrated.to_dict(), "refused": df.attrs.get("refused")}
         print(json.dumps(out))
         return 0
+    if sampling is not None:
+        print(f"sampled loop: {sampling.describe()}")
     print(
         f"{summary['runs']} runs of {p.name!r} (seed {args.seed}): "
         f"{summary['failed']} without a steady state, {summary['unstable']} unstable at rest"

@@ -47,6 +47,7 @@ from functools import lru_cache
 import numpy as np
 
 from ..analysis import Analyser
+from ..blocks.eskin import eskin
 from ..disturbances.gusts import PAPER_GUSTS
 from ..errors import OperatingPointError, SimulationError, UnreachableLiftError, WingctlWarning
 from ..observers.covariance import covariance_to_states
@@ -269,7 +270,7 @@ class Evaluator:
         spec, out = self.setting.spec, {}
         for g in (spec.eskin_scale_min, spec.eskin_scale_max):
             try:
-                Analyser(design, eskin_scale=g).operating_point(design.F_ref, 0.0)
+                Analyser(design, sensor=eskin(design, scale=g)).operating_point(design.F_ref, 0.0)
                 out[g] = "ok"
             except UnreachableLiftError:
                 out[g] = "saturates"

@@ -23,6 +23,7 @@ from .scenarios import (
     plot_steady_errors,
     plot_steps,
 )
+from .stability_region import plot_stability_region
 from .water import (
     plot_envelope_margins,
     plot_gusts_in_water,
@@ -55,6 +56,7 @@ __all__ = [
     "plot_observer_test_in_water",
     "plot_pareto_front",
     "plot_sensitivities",
+    "plot_stability_region",
     "plot_steady_errors",
     "plot_steps",
     "plot_table_i",

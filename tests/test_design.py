@@ -14,7 +14,7 @@ from wingctl.analysis.point import loop_transfer
 from wingctl.analysis.robust import break_margins
 from wingctl.cli import main
 from wingctl.design import DesignSpace, Evaluator, Setting, evaluator, pareto_mask, tune
-from wingctl.design.constraints import eskin_gain, margin_constraints
+from wingctl.design.constraints import eskin_gain, margin_constraints, sampled_constraints
 from wingctl.design.summary import tuned_toml
 from wingctl.errors import ParameterError
 from wingctl.params.spec import DesignSpec
@@ -25,7 +25,7 @@ EASY = DesignSpec(
     disk_margin_min=0.01,
     delay_margin_min_s=0.001,
     latency_s=0.0,
-    sample_rate_hz=1000.0,
+    sample_rate_hz=100.0,
     eskin_scale_min=1.0,
     eskin_scale_max=1.0,
 )
@@ -133,6 +133,7 @@ def test_the_paper_s_design_fails_the_default_spec_at_the_low_eskin_scale():
 def test_a_small_tune_writes_a_config_that_meets_its_spec(easy, tmp_path):
     r = tune(easy.setting, budget=8, seed=1, workers=1)
     assert r.chosen is not None and r.chosen.feasible
+    assert any(k.startswith("sampled disk@") for k in r.chosen.slacks)  # verified sampled
     assert r.chosen.rmse_ratio == min(e.rmse_ratio for e in r.evaluations if e.feasible)
     path = tmp_path / "tuned.toml"
     path.write_text(tuned_toml(r))
@@ -142,6 +143,8 @@ def test_a_small_tune_writes_a_config_that_meets_its_spec(easy, tmp_path):
     again = Evaluator(Setting(params=loaded, spec=spec, space=NEAR_PAPER))
     e = again.evaluate_params(loaded)
     assert e.feasible and e.margin >= 0.0
+    sampled, _ = sampled_constraints(loaded, spec)
+    assert min(sampled.values()) >= 0.0
     assert e.rmse_ratio == pytest.approx(r.chosen.rmse_ratio, rel=1e-9)
     assert r.front.any() and all(r.evaluations[i].relaxed_feasible for i in np.where(r.front)[0])
 
@@ -192,6 +195,8 @@ def test_the_shipped_tuned_example_meets_the_spec_it_claims(capsys):
     slacks, _, disk, _ = margin_constraints(params, spec)
     assert min(slacks.values()) >= 0.0, min(slacks, key=slacks.get)
     assert disk >= spec.disk_margin_min
+    sampled, _ = sampled_constraints(params, spec)  # at 100 Hz with 20 ms of latency
+    assert min(sampled.values()) >= 0.0, min(sampled, key=sampled.get)
     # every command takes it: the linear analysis, for one
     assert main(["analyse", "--config", str(path), "--json"]) == 0
     poles = json.loads(capsys.readouterr().out)["closed_loop_poles"]

@@ -143,7 +143,7 @@ class Evaluation:
     @property
     def relaxed_margin(self) -> float:
         """The smallest slack of every constraint but the disk margins."""
-        v = [s for k, s in self.slacks.items() if not k.startswith("disk@")]
+        v = [s for k, s in self.slacks.items() if not k.startswith(("disk@", "sampled disk@"))]
         return min(v) if v else -math.inf
 
     @property

@@ -13,6 +13,11 @@
    disk margin at any break below eps), started from the screened point best at
    that level.  The remaining budget is shared equally between levels.
 
+3. **Verify**: the continuous-feasible designs, best first, are checked on the
+   sampled loop (:func:`.constraints.sampled_constraints`: ZOH and latency exact
+   on the discrete linearisation); the first that meets the spec there too is the
+   chosen one.
+
 Every evaluated design is kept: the front (:func:`.pareto.pareto_mask`) is taken
 over all of them.  Tasks run in forked processes (:func:`wingctl.studies.pool.local_map`),
 each level's refinement sequentially inside one task, so the result depends on the
@@ -22,6 +27,7 @@ and raises ``KeyboardInterrupt`` in the caller.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 import warnings
@@ -33,6 +39,7 @@ from scipy.optimize import minimize
 from scipy.stats import qmc
 
 from ..studies.pool import local_map
+from .constraints import sampled_constraints
 from .evaluate import Evaluation, Setting, evaluator
 from .pareto import pareto_mask
 
@@ -43,6 +50,9 @@ N_LEVELS = 4
 
 #: Fraction of the budget spent on the Sobol screen.
 SCREEN_FRACTION = 0.5
+
+#: Continuous-feasible designs, best first, checked on the sampled loop before giving up.
+SAMPLED_CANDIDATES = 12
 
 #: Edge of Nelder-Mead's initial simplex in the unit cube (a tenth of each knob's decades).
 SIMPLEX_STEP = 0.1
@@ -61,7 +71,9 @@ class TuneResult:
     paper : Evaluation
         The base configuration's own design (the paper's, by default).
     chosen : Evaluation or None
-        The feasible design with the lowest RMSE ratio; None if none is feasible.
+        The design with the lowest RMSE ratio that meets the spec both in the
+        continuous screen and on the sampled loop (its ``slacks`` hold both); None
+        if none does.
     closest : Evaluation
         The design with the largest smallest slack (nearest to feasible).
     front : ndarray of bool
@@ -70,6 +82,10 @@ class TuneResult:
         disk margin.
     seconds : float
         Wall time of the search, s.
+    checked : list of Evaluation
+        The continuous-feasible designs checked on the sampled loop, best first.
+    paper_sampled : Evaluation or None
+        The base design with its sampled-loop constraints.
     """
 
     setting: Setting
@@ -79,6 +95,8 @@ class TuneResult:
     closest: Evaluation
     front: np.ndarray = field(repr=False)
     seconds: float = 0.0
+    checked: list[Evaluation] = field(default_factory=list, repr=False)
+    paper_sampled: Evaluation | None = None
 
     @property
     def feasible(self) -> np.ndarray:
@@ -205,8 +223,8 @@ def tune(
         f"refine: {len(refined)} designs at disk-margin levels "
         f"{', '.join(f'{v:.2f}' for v in levels)} ({time.perf_counter() - t0:.0f} s)"
     )
-    feasible = [e for e in evals if e.feasible]
-    chosen = min(feasible, key=lambda e: (e.rmse_ratio, -e.margin)) if feasible else None
+    feasible = sorted((e for e in evals if e.feasible), key=lambda e: (e.rmse_ratio, -e.margin))
+    chosen, checked = _verify_sampled(setting, feasible, say)
     closest = max(evals, key=lambda e: (e.margin, -e.rmse_ratio))
     # the front of the designs meeting every constraint but the disk margins (the
     # trade-off against the disk margin); with none, of all
@@ -215,4 +233,33 @@ def tune(
         [e.rmse_ratio if e.relaxed_feasible or not any_relaxed else math.nan for e in evals]
     )
     front = pareto_mask(ratio, [e.eskin_disk for e in evals])
-    return TuneResult(setting, evals, paper, chosen, closest, front, time.perf_counter() - t0)
+    paper_sampled = _with_sampled(setting, paper, setting.params)
+    return TuneResult(
+        setting, evals, paper, chosen, closest, front, time.perf_counter() - t0,
+        checked=checked, paper_sampled=paper_sampled,
+    )  # fmt: skip
+
+
+def _with_sampled(setting: Setting, e: Evaluation, design=None) -> Evaluation:
+    """The evaluation with the sampled loop's constraints added (:func:`sampled_constraints`)."""
+    design = setting.space.apply(setting.params, e.values) if design is None else design
+    slacks, details = sampled_constraints(design, setting.spec)
+    return dataclasses.replace(e, slacks={**e.slacks, **slacks}, details={**e.details, **details})
+
+
+def _verify_sampled(setting: Setting, feasible: list[Evaluation], say):
+    """The best continuous-feasible design whose sampled loop also meets the spec (tried in
+    order of RMSE ratio, at most :data:`SAMPLED_CANDIDATES`), and every design checked."""
+    checked: list[Evaluation] = []
+    for e in feasible[:SAMPLED_CANDIDATES]:
+        full = _with_sampled(setting, e)
+        checked.append(full)
+        if full.feasible:
+            say(
+                f"sampled check: candidate {len(checked)} (ratio {e.rmse_ratio:.4f}) meets the "
+                f"spec at {setting.spec.sample_rate_hz:g} Hz, {1e3 * setting.spec.latency_s:g} ms"
+            )
+            return full, checked
+    if checked:
+        say(f"sampled check: none of the {len(checked)} best designs meets the spec sampled")
+    return None, checked

@@ -70,6 +70,8 @@ def evaluation_json(e: Evaluation) -> dict:
         "steady_lift_error_N": e.steady_lift_error_N,
         "disk_margin": {at: worst(e, "disk", at)[0] for at in ANALYSED_BREAKS},
         "delay_margin_s": {at: worst(e, "delay", at)[0] for at in ANALYSED_BREAKS},
+        "sampled_disk_margin": {at: worst(e, "sampled disk", at)[0] for at in ANALYSED_BREAKS},
+        "sampled_delay_margin_s": {at: worst(e, "sampled delay", at)[0] for at in ANALYSED_BREAKS},
     }
     return _j(out)
 
@@ -82,7 +84,8 @@ def result_json(r: TuneResult) -> dict:
             "feasible": r.chosen is not None,
             "chosen": None if r.chosen is None else evaluation_json(r.chosen),
             "closest": evaluation_json(r.closest),
-            "paper": evaluation_json(r.paper),
+            "paper": evaluation_json(r.paper_sampled or r.paper),
+            "sampled_checked": len(r.checked),
             "evaluations": len(r.evaluations),
             "feasible_count": int(r.feasible.sum()),
             "front_count": int(r.front.sum()),
@@ -100,8 +103,12 @@ def text_lines(r: TuneResult, static: dict | None = None) -> list[str]:
     """The human-readable summary: the chosen design beside the paper's."""
     spec = r.setting.spec
     need = spec.latency_s + 0.5 / spec.sample_rate_hz + spec.delay_margin_min_s
-    shown = r.chosen if r.chosen is not None else r.closest
-    label = "tuned" if r.chosen is not None else "closest"
+    if r.chosen is not None:
+        shown, label = r.chosen, "tuned"
+    elif r.checked:
+        shown, label = r.checked[0], "best"  # continuous-feasible, fails sampled
+    else:
+        shown, label = r.closest, "closest"
     base = "paper" if r.setting.params == WingParams() else "base"
     out = [
         f"{len(r.evaluations)} designs in {r.seconds:.0f} s, {int(r.feasible.sum())} feasible "
@@ -132,27 +139,39 @@ def text_lines(r: TuneResult, static: dict | None = None) -> list[str]:
         f"{'steady lift error, max (mN)':<34}{1e3 * r.paper.steady_lift_error_N:>12.2f}"
         f"{1e3 * shown.steady_lift_error_N:>12.2f}"
     )
-    out.append(f"{label} design per e-skin gain g (min over the envelope), disk / delay ms:")
-    for g in per_scale(shown, "disk", "theta_meas"):
-        cells = [
-            f"{at} {per_scale(shown, 'disk', at).get(g, math.nan):.3f} / "
-            f"{1e3 * per_scale(shown, 'delay', at).get(g, math.nan):.0f}"
-            for at in ANALYSED_BREAKS
-        ]
-        out.append(f"  g = {g:g}: " + ", ".join(cells))
+    loops = [("", "continuous loop (delay margin asked: latency + hold + margin)")]
+    if any(k.startswith("sampled ") for k in shown.slacks):
+        loops.append(("sampled ", f"sampled loop at {spec.sample_rate_hz:g} Hz, "
+                      f"{1e3 * spec.latency_s:g} ms (delay margin beyond them)"))  # fmt: skip
+    for prefix, what in loops:
+        out.append(f"{label} design, {what}; per e-skin gain, min over the envelope, "
+                   "disk / delay ms:")  # fmt: skip
+        for g in per_scale(shown, prefix + "disk", "theta_meas"):
+            cells = [
+                f"{at} {per_scale(shown, prefix + 'disk', at).get(g, math.nan):.3f} / "
+                f"{1e3 * per_scale(shown, prefix + 'delay', at).get(g, math.nan):.0f}"
+                for at in ANALYSED_BREAKS
+            ]
+            out.append(f"  g = {g:g}: " + ", ".join(cells))
     if static:
         out.append(
             "true e-skin scale error, steady state at alpha = 0: "
             + ", ".join(f"g = {g:g}: {v}" for g, v in static.items())
         )
-    if r.chosen is None:
+    if r.chosen is None and r.checked:
+        out.append(
+            f"NO design meets the spec on the sampled loop ({len(r.checked)} continuous-"
+            f"feasible designs checked). The best one's binding constraint: "
+            + r.checked[0].describe_binding()
+        )
+    elif r.chosen is None:
         out.append(
             "NO design meets the spec. Binding constraint of the closest design: "
             + r.closest.describe_binding()
         )
     else:
         out.append(f"binding constraint of the tuned design: {r.chosen.describe_binding()}")
-    out.append(f"the {base} design: {r.paper.describe_binding()}")
+    out.append(f"the {base} design: {(r.paper_sampled or r.paper).describe_binding()}")
     out += front_lines(r)
     return out
 
@@ -228,6 +247,8 @@ def tuned_toml(r: TuneResult) -> str:
         "binding": e.binding,
         "steady_lift_error_N": float(e.steady_lift_error_N),
         "evaluations": len(r.evaluations),
+        "sampled_rate_hz": float(r.setting.spec.sample_rate_hz),
+        "sampled_latency_s": float(r.setting.spec.latency_s),
         "gusts": ", ".join(r.setting.alpha_files) or "the paper's",
     }
     text = comment_block(record) + params.to_toml() + "\n" + r.setting.spec.to_toml()

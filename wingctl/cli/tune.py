@@ -23,7 +23,8 @@ def register(sub) -> None:
         "fixed at the e-skin's noise; the leak T_alpha of the alpha model) for the lowest "
         "gust-lift RMSE ratio that meets the spec's disk margin, delay margin (beyond the "
         "latency and half a sample of hold) and e-skin scale range at every break, over the "
-        "envelope. Writes the tuned configuration (with its [spec]) for every other command. "
+        "envelope; the best designs are then verified on the sampled loop (exact hold and "
+        "latency). Writes the tuned configuration (with its [spec]) for every other command. "
         f"Exit status {INFEASIBLE}: no design meets the spec (the binding constraint is "
         "printed; --front and --figure are still written).",
     )

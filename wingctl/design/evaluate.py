@@ -33,8 +33,8 @@ changes the controller's and the observer's parameter slices (kp, ki, Q,
 leak rate), so no graph is rebuilt.  The constant-pressure RMSEs do not
 depend on the design and are computed once.
 
-The sampled loop (ZOH, latency on the discrete linearisation) is not yet
-analysed here; the approximation above is the screen (docs/paper-notes.md T).
+The approximation above is the search's screen; the search verifies its best designs on
+the sampled loop itself (:func:`.constraints.sampled_constraints`; docs/paper-notes.md T1).
 """
 
 from __future__ import annotations

@@ -25,6 +25,8 @@
 # %%
 # %matplotlib inline
 
+import warnings
+
 import matplotlib.pyplot as plt
 import numpy as np
 
@@ -35,13 +37,15 @@ from wingctl.disturbances.gusts import PAPER_GUSTS
 from wingctl.params.spec import DesignSpec
 from wingctl.sampled import SampledAnalyser, Sampling, simulate_sampled
 from wingctl.sampled.region import pivot_bias, scale_range, stability_region
-from wingctl.studies.bench import bench_design
+from wingctl.studies.bench import bench_design, tuned_design
 
 paper = wingctl.WingParams()
 spec = DesignSpec()
 bench = Sampling(spec.sample_rate_hz, spec.latency_s)
-print(f"bench: {bench.rate_hz:g} Hz, latency {bench.latency_s * 1e3:g} ms; e-skin scale in "
-      f"[{spec.eskin_scale_min:g}, {spec.eskin_scale_max:g}]")
+print(
+    f"bench: {bench.rate_hz:g} Hz, latency {bench.latency_s * 1e3:g} ms; e-skin scale in "
+    f"[{spec.eskin_scale_min:g}, {spec.eskin_scale_max:g}]"
+)
 
 # %% [markdown]
 # ## The digital loop
@@ -74,24 +78,36 @@ m_c = robustness_summary(continuous, paper)
 m_s = sampled.margins(paper.F_ref, 0.0)
 lo_c, hi_c = m_c["gain_range"]["theta_meas"]
 lo_s, hi_s = m_s["theta_meas"].gain_range
-print(f"continuous: e-skin gain range [{lo_c:.4f}, {hi_c:.3f}], "
-      f"delay margin {m_c['delay_margin_s']['theta_meas'] * 1e3:.1f} ms")
-print(f"100 Hz, 20 ms: e-skin gain range [{lo_s:.4f}, {hi_s:.3f}], "
-      f"delay margin beyond the latency {m_s['theta_meas'].delay_margin_s * 1e3:.1f} ms")
+print(
+    f"continuous: e-skin gain range [{lo_c:.4f}, {hi_c:.3f}], "
+    f"delay margin {m_c['delay_margin_s']['theta_meas'] * 1e3:.1f} ms"
+)
+print(
+    f"100 Hz, 20 ms: e-skin gain range [{lo_s:.4f}, {hi_s:.3f}], "
+    f"delay margin beyond the latency {m_s['theta_meas'].delay_margin_s * 1e3:.1f} ms"
+)
 
 w = np.logspace(-1, 2.4, 400)
-fig, ax = plt.subplots(figsize=(6, 3.2))
-for L, label in ((continuous.loop_theta, "continuous"),
-                 (sampled.loop_transfer("theta_meas", paper.F_ref, 0.0), "100 Hz, 20 ms")):
+fig, (ax_m, ax_p) = plt.subplots(2, 1, figsize=(6, 4.4), sharex=True)
+loops = (
+    (continuous.loop_theta, "continuous"),
+    (sampled.loop_transfer("theta_meas", paper.F_ref, 0.0), "100 Hz, 20 ms"),
+)
+for L, label in loops:
     H = L(np.exp(1j * w * L.dt) if L.dt else 1j * w)
-    ax.semilogx(w, np.degrees(np.unwrap(np.angle(H))), label=label)
-ax.axhline(-180, color="0.5", lw=0.8, ls="--")
-ax.set(xlabel="frequency (rad/s)", ylabel="phase of L at the e-skin (deg)")
-ax.legend()
+    ax_m.semilogx(w, 20 * np.log10(np.abs(H)), label=label)
+    ax_p.semilogx(w, np.degrees(np.unwrap(np.angle(H))), label=label)
+ax_m.axhline(0, color="0.5", lw=0.8, ls="--")
+ax_p.axhline(-180, color="0.5", lw=0.8, ls="--")
+ax_m.set(ylabel="|L| at the e-skin (dB)")
+ax_p.set(xlabel="frequency (rad/s)", ylabel="phase of L (deg)", ylim=(-400, -90))
+ax_m.legend()
 plt.show()
 
 # %% [markdown]
-# The sampled loop keeps the continuous one's lower limit exactly: it is a static
+# Up to about 4 rad/s the loop gain at the e-skin sits at 0 dB with its phase at −180°:
+# the Nyquist curve runs along the critical point. The sampled loop keeps the continuous
+# one's lower limit exactly: it is a static
 # divergence (note L4). At rest the loop closes through
 # $g^* = 1/(1 + a_\alpha F_\theta/F_\alpha)$ with $a_\alpha = \partial\theta/\partial\alpha$:
 # an e-skin reading 5 % low makes the observer read the curvature deficit as an angle of
@@ -106,7 +122,6 @@ plt.show()
 # %%
 region = stability_region(paper, rate_hz=bench.rate_hz)
 plots.plot_stability_region(region)
-plt.show()
 
 # %% [markdown]
 # Every simulated verdict agrees with the linear boundary (a test checks this on a grid).
@@ -128,19 +143,23 @@ for q, style in ((1.0, "-"), (0.1, "--")):
     lows = []
     for Ta in T:
         an = SampledAnalyser(paper.replace(T_alpha=float(Ta), Q_diag=Qd), bench)
-        lows.append(scale_range(an, paper.F_ref, 0.0)[0] if an.stable(paper.F_ref, 0.0) else np.nan)
+        ok = an.stable(paper.F_ref, 0.0)
+        lows.append(scale_range(an, paper.F_ref, 0.0)[0] if ok else np.nan)
     x = np.where(np.isinf(T), 100.0, T)
     ax.semilogx(x, lows, "o" + style, label=f"Q_alpha x {q:g}")
 ax.axhline(spec.eskin_scale_min, color="0.4", ls=":", label="spec: 0.9")
-ax.set(xlabel="leak time constant T_alpha (s); 100 = no leak (the paper)",
-       ylabel="lowest stable e-skin scale")
+ax.set(
+    xlabel="leak time constant T_alpha (s); 100 = no leak (the paper)",
+    ylabel="lowest stable e-skin scale",
+)
 ax.legend()
 plt.show()
 
 # %% [markdown]
-# Without a leak (right) the limit sits at 0.95 whatever Q is. A leak of about a second
-# brings it well below 0.9. The price is that a leaky α̂ no longer holds a steady α: the
-# observer now forgets a constant gust, so part of the steady rejection is lost.
+# Without a leak (right) the limit sits at 0.95 whatever Q is. A leak of half a second with
+# the paper's Q, or of about a second with a tenth of its Q_α, brings it below 0.9. The
+# price is that a leaky α̂ no longer holds a steady α: the observer now forgets a constant
+# gust, so part of the steady rejection is lost.
 #
 # ## The tuned design
 # `wingctl tune` searches the PI gains, the EKF's Q and $T_\alpha$ for the smallest gust
@@ -150,15 +169,22 @@ plt.show()
 # `examples/tuned_100hz.toml`; here it is beside the paper's design, on the bench:
 
 # %%
-tuned = wingctl.WingParams.from_toml("../examples/tuned_100hz.toml")
-designs = [bench_design("paper's design", paper, bench), bench_design("tuned", tuned, bench)]
+tuned = tuned_design()  # examples/tuned_100hz.toml
+with warnings.catch_warnings():  # the gust family saturates by design (N16)
+    warnings.simplefilter("ignore", wingctl.SaturationWarning)
+    designs = [bench_design("paper's design", paper, bench), bench_design("tuned", tuned, bench)]
 for d in designs:
     met = d.meets(spec)
-    print(f"{d.label:>15}: e-skin scales [{d.scale_range[0]:.3f}, {d.scale_range[1]:.3f}], "
-          f"e-skin disk margin {d.margins['theta_meas']['disk']:.3f}, "
-          f"gust RMSE ratio {d.rmse_ratio:.3f}; "
-          + ("meets the bench spec" if all(met.values()) else
-             "fails: " + ", ".join(k for k, ok in met.items() if not ok)))
+    print(
+        f"{d.label:>15}: e-skin scales [{d.scale_range[0]:.3f}, {d.scale_range[1]:.3f}], "
+        f"e-skin disk margin {d.margins['theta_meas']['disk']:.3f}, "
+        f"gust RMSE ratio {d.rmse_ratio:.3f}; "
+        + (
+            "meets the bench spec"
+            if all(met.values())
+            else "fails: " + ", ".join(k for k, ok in met.items() if not ok)
+        )
+    )
 
 # %% [markdown]
 # ## At the corners: an e-skin 10 % off, 20 ms late
@@ -173,7 +199,9 @@ for ax, (label, p) in zip(axes, (("paper's design", paper), ("tuned", tuned)), s
     an = SampledAnalyser(p, bench)
     for g_e in (spec.eskin_scale_min, 1.0, spec.eskin_scale_max):
         b = pivot_bias(an, g_e, p.F_ref, 0.0)
-        r = simulate_sampled(p, bench, t, alpha, eskin_scale=g_e, eskin_bias=b)
+        with warnings.catch_warnings():  # the gust family saturates by design (N16)
+            warnings.simplefilter("ignore", wingctl.SaturationWarning)
+            r = simulate_sampled(p, bench, t, alpha, eskin_scale=g_e, eskin_bias=b)
         ax.plot(r.time, r.signal("F_l"), lw=1, label=f"g = {g_e:g}")
     ax.axhline(p.F_ref, color="0.5", lw=0.8, ls="--")
     ax.set(title=label, xlabel="t (s)", ylim=(-0.2, 0.6))
@@ -182,17 +210,26 @@ axes[1].legend()
 plt.show()
 
 # %% [markdown]
-# With the e-skin 10 % low the paper's design diverges to the pressure limits within the
-# first gust; the tuned design rides through all three cases alike.
+# With the e-skin 10 % low the paper's design is unstable: its slow divergent mode pulls
+# the lift away from the reference through the gusts until the pressure sits at a limit
+# (0.33 N at the end). The tuned design rides through all three cases alike, but look at
+# what it rejects: its lift swings almost as far as the wing's at constant pressure. The
+# margins were bought with the rejection.
 #
 # ## Conclusion: what to build
-# **Do not deploy the paper's design on a 100 Hz e-skin without a tight calibration.**
-# Its lower e-skin limit of 0.95 is static: no PI gains and no sample rate move it, and a
-# 20 ms latency only narrows the band further. If the e-skin can be held within 2 % of its
-# calibration (recalibrated in situ, e.g. with `wingctl calibrate dynamics`), the paper's
-# design keeps its gust rejection (RMSE ratio 0.68 on the bench). Otherwise **deploy the
-# tuned design**: it stays stable for any scale in [0.9, 1.1] at 100 Hz and 20 ms with a
-# disk margin of 0.3, at the cost of a worse gust ratio (about 0.89 against 0.68) and of
-# the steady lift error that a leaky disturbance model leaves (about 0.1 N). Getting both
-# back needs a change of structure, not of gains (note T5). Export the chosen design with
-# `wingctl export --c ctrl/ --config tuned_100hz.toml`.
+# **Decision: build the paper's structure with an e-skin calibrated in situ, and keep the
+# tuned design as the fail-safe mode, not as the controller.**
+#
+# - The paper's design cannot be deployed on a 100 Hz e-skin that may drift by 10 %: its
+#   lower e-skin limit of 0.95 is static (no PI gains and no sample rate move it), and a
+#   20 ms latency narrows the band to about [0.975, 1.45] over the envelope. It keeps its
+#   gust rejection on the bench (RMSE ratio 0.68) only while the e-skin stays in that band,
+#   so the e-skin's scale must be re-identified on the bench (`wingctl calibrate dynamics`)
+#   and monitored.
+# - The tuned design (`examples/tuned_100hz.toml`) is stable for any scale in [0.9, 1.1]
+#   at 100 Hz and 20 ms with a disk margin of 0.3, but its gust ratio is 0.89 and its leaky
+#   disturbance model leaves about 0.1 N of steady lift error at the envelope's ends. It is
+#   the safe mode to switch to when the e-skin's calibration cannot be trusted.
+# - Getting both margin and rejection needs a change of structure, not of gains (note T5).
+#
+# Export either design for the bench with `wingctl export --c ctrl/ --config FILE`.

@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from importlib import resources
 
 import numpy as np
 
@@ -40,7 +41,10 @@ from ..sampled.region import scale_range
 from .metrics import rmse
 from .scenarios import gust_study
 
-__all__ = ["BenchDesign", "bench_design", "bench_points", "bench_study"]
+__all__ = ["TUNED", "BenchDesign", "bench_design", "bench_points", "bench_study", "tuned_design"]
+
+#: The tuned design shipped with wingctl (``wingctl tune`` with the default spec; notes T4).
+TUNED = "tuned_100hz.toml"
 
 #: Inset of the envelope's end points, as a fraction of the full-rejection range's width.
 INSET = 0.05
@@ -184,3 +188,13 @@ def bench_study(
     if other is not None:
         out.append(bench_design(labels[1], other, sampling))
     return out
+
+
+def tuned_design() -> WingParams | None:
+    """The tuned design shipped with wingctl (``wingctl/data/tuned_100hz.toml``, also
+    ``examples/tuned_100hz.toml``), or None when this installation has none."""
+    path = resources.files("wingctl.data") / TUNED
+    if not path.is_file():
+        return None
+    with resources.as_file(path) as p:
+        return WingParams.from_toml(p)

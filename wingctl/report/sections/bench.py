@@ -11,32 +11,19 @@ paper's design, else the paper's design.
 from __future__ import annotations
 
 import math
-from importlib import resources
 
 from ...params import WingParams
 from ...plots.stability_region import plot_stability_region
 from ...provenance import config_sha256
 from ...sampled import Sampling
 from ...sampled.region import stability_region
-from ...studies.bench import bench_study
+from ...studies.bench import bench_study, tuned_design
 from ...studies.compliance import SpecLine
 from ...studies.reproduce import CALIBRATED
 from ..format import g
 from . import Section
 
-#: The tuned design shown beside the paper's (``wingctl tune`` with the default spec).
-TUNED = "tuned_100hz.toml"
-
 BREAK_NAMES = {"P_cmd": "pressure command", "theta_meas": "e-skin", "P_meas": "pressure sensor"}
-
-
-def tuned_design() -> WingParams | None:
-    """The shipped tuned design, or None when this installation has none."""
-    path = resources.files("wingctl.data") / TUNED
-    if not path.is_file():
-        return None
-    with resources.as_file(path) as p:
-        return WingParams.from_toml(p)
 
 
 def _sampling(ctx) -> Sampling:

@@ -102,3 +102,29 @@ def test_a_compiled_loop_takes_a_new_leak_through_its_parameters():
     x_param = trim_state(loop, u, params=pv, model=lm)
     x_built = trim_state(closed_loop(WingParams(**LEAKY)), u)
     np.testing.assert_allclose(x_param, x_built, rtol=1e-8, atol=1e-12)
+
+
+def test_steady_lift_sweep_of_a_leaky_design_is_the_loops_own_steady_state():
+    """With a leak alpha_hat is biased towards 0 at rest, so the closed form of the paper's
+    sweep (alpha_hat = alpha, the trim reached) would claim zero steady error: the sweep
+    must take the loop's own steady state, which a long simulation reaches."""
+    import warnings
+
+    from wingctl.studies import scenarios
+
+    p = WingParams(T_alpha=1.0)
+    a = math.radians(4.0)
+    sweep = scenarios.steady_state_sweep(p, [0.0, a])
+    assert abs(sweep["error_controlled"][0]) < 1e-9  # at alpha = 0 the leak changes nothing
+    # a leak leaves a steady error, smaller than without control (some rejection remains)
+    err = sweep["error_controlled"][1]
+    assert 1e-3 < abs(err) < abs(sweep["error_uncontrolled"][1])
+    loop = wingctl.closed_loop(p)
+    t = np.linspace(0.0, 60.0, 601)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", wingctl.SaturationWarning)
+        r = wingctl.simulate(loop, t, {"F_ref": p.F_ref, "alpha": a}, initial_state="trim")
+    F_end = r.outputs[loop.output_labels.index("F_l")][-1]
+    # 60 s is > 50 time constants of the slowest closed-loop mode (about 1 s): the run has
+    # settled to the solver's tolerance (rtol 1e-6 of the lift's scale)
+    assert F_end - p.F_ref == pytest.approx(err, abs=1e-5)

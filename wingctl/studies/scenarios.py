@@ -13,6 +13,7 @@ repeated for another wing.
 
 from __future__ import annotations
 
+import math
 import warnings
 from dataclasses import dataclass, field
 from typing import Any
@@ -23,11 +24,23 @@ from ..blocks.wing import lag_rest
 from ..disturbances.gusts import PAPER_GUSTS, GustFamily, schedule
 from ..errors import SaturationWarning
 from ..model.lift import lift_force
-from ..model.statics import controlled_steady_state, equilibrium_theta, full_rejection_range
+from ..model.statics import (
+    ControlledSteadyState,
+    controlled_steady_state,
+    equilibrium_theta,
+    full_rejection_range,
+)
 from ..observers.covariance import covariance_from_states
 from ..params import OBSERVER_TEST, STEP_TEST, ObserverTestSpec, StepSpec, WingParams
 from ..sim import simulate
-from ..system import closed_loop, config, constant_pressure_loop, observer_test_loop, part
+from ..system import (
+    closed_loop,
+    config,
+    constant_pressure_loop,
+    observer_test_loop,
+    part,
+    trim_state,
+)
 from .metrics import lift_coefficient, rmse, settling_time, window_mean
 
 __all__ = [
@@ -228,7 +241,9 @@ def steady_state_sweep(
     when it exists; otherwise the pressure sits at the limit on the
     reference's side (back-calculation keeps the integrator there).
     :func:`wingctl.simulate` of :func:`wingctl.closed_loop` reproduces it
-    (tested).
+    (tested).  With a leak on the disturbance model (a finite
+    ``params.T_alpha``, note L8) alpha_hat is biased towards 0 at rest, so the
+    steady states are the closed loop's own (:func:`wingctl.system.trim_state`).
 
     Parameters
     ----------
@@ -253,7 +268,10 @@ def steady_state_sweep(
     F_ref = p.F_ref if F_ref is None else F_ref
     P_hold = p.P_hold if P_hold is None else P_hold
     alphas = np.radians(np.arange(-15, 16)) if alphas is None else np.asarray(alphas, float)
-    states = [controlled_steady_state(F_ref, a, p) for a in alphas]
+    if math.isfinite(p.T_alpha):
+        states = _loop_steady_states(p, F_ref, alphas)
+    else:
+        states = [controlled_steady_state(F_ref, a, p) for a in alphas]
     Fc = np.array([s.F_l for s in states])
     Pc = [s.P for s in states]
     sat = [s.saturated for s in states]
@@ -270,6 +288,22 @@ def steady_state_sweep(
         "saturated": np.array(sat),
         "rejection_range": np.array(full_rejection_range(F_ref, p)),
     }
+
+
+def _loop_steady_states(p: WingParams, F_ref: float, alphas) -> list:
+    """The closed loop's steady states, from the blocks (a leaky observer has no closed form)."""
+    loop = closed_loop(p)
+    out = []
+    names = loop.input_labels
+    for a in alphas:
+        u = np.zeros(loop.ninputs)
+        u[names.index("F_ref")], u[names.index("alpha")] = F_ref, a
+        x = trim_state(loop, u)
+        y = dict(zip(loop.output_labels, loop.output(0.0, x, u), strict=True))
+        P = float(y["P_cmd"])
+        sat = P <= p.P_min or P >= p.P_max
+        out.append(ControlledSteadyState(float(y["theta"]), P, float(y["F_l"]), float(a), sat))
+    return out
 
 
 # -- gusts -------------------------------------------------------------------------------

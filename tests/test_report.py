@@ -27,6 +27,7 @@ CHAPTERS = [
     "Margins and stability",
     "Frequency responses",
     "In water",
+    "Will it work on the bench?",
     "Plant uncertainty",
     "Appendix: the specification",
     "Appendix: paper notes",
@@ -70,8 +71,8 @@ def test_page_2_leads_with_the_verdict_and_the_binding_risk(pages, paper_report)
 
 def test_the_spec_table_has_a_result_for_every_line(pages, paper_report):
     lines = paper_report[0]["summary"]["lines"]
-    # twelve lines of the DesignSpec, two of the "In water" chapter
-    assert len(lines) == 12 + 2 and {type(r["passed"]) for r in lines} == {bool}
+    # twelve lines of the DesignSpec, two of the "In water" chapter, three of the bench
+    assert len(lines) == 12 + 2 + 3 and {type(r["passed"]) for r in lines} == {bool}
     p2 = pages[1]
     results = re.findall(r"\b(pass|FAIL)\b", p2)
     assert len(results) >= len(lines)
@@ -149,6 +150,30 @@ def test_in_water_section_compares_the_three_configurations(pages, paper_report)
     assert lines["phase margin in water"]["value"] == f"{ex['P_cmd_phase_margin_deg']:.1f}"
     # 1.7 dB and 9 deg against the spec's 6 dB and 45 deg: the paper's design fails both
     assert not lines["gain margin in water"]["passed"]
+
+
+def test_bench_section_judges_both_designs_on_the_sampled_loop(pages, paper_report):
+    """'Will it work on the bench?': the paper's design beside the tuned one at the spec's
+    100 Hz and 20 ms, their numbers the bench study's, the stability region, the budget, and
+    three spec lines: the paper's design fails the e-skin's lower scale (static, L4) and
+    the disk margin."""
+    from wingctl.sampled import Sampling
+    from wingctl.studies.bench import bench_design
+
+    d, figures = paper_report[0]["bench"], paper_report[1]
+    text = " ".join(pages)
+    start = text.index("Will it work on the bench? The analysis so far")
+    chapter = text[start : text.index("Plant uncertainty", start)]
+    assert d["labels"] == ["paper's design", "tuned (wingctl tune)"]
+    assert "bench-region" in figures
+    b = bench_design("paper's design", P, Sampling(100.0, 0.02))
+    assert f"[{b.scale_range[0]:.4g}, {b.scale_range[1]:.4g}]" in chapter
+    assert b.scale_range[0] > 0.95  # the static limit, worse at the envelope's ends
+    assert "Each mrad of bias costs" in chapter and "Verdict." in chapter
+    lines = {ln["name"]: ln for ln in paper_report[0]["summary"]["lines"]}
+    assert not lines["lowest stable e-skin scale"]["passed"]
+    assert not lines["disk margin at every break"]["passed"]
+    assert lines["highest stable e-skin scale"]["passed"]
 
 
 def test_calibrated_numbers_say_so_beside_the_number(pages):
@@ -270,24 +295,24 @@ def test_a_section_is_added_by_adding_its_files(tmp_path, monkeypatch, paper_rep
 
     templates = tmp_path / "templates"
     shutil.copytree(ROOT / "reports" / "templates", templates)
-    (templates / "sections" / "bench.typ").write_text(
-        '#import "/lib.typ": *\n= Will it work on the bench?\n#data.bench.text\n'
+    (templates / "sections" / "demo.typ").write_text(
+        '#import "/lib.typ": *\n= A demonstration chapter\n#data.demo.text\n'
     )
     monkeypatch.setenv("WINGCTL_TEMPLATES", str(templates))
-    bench = Section(
-        "bench",
-        65,
+    demo = Section(
+        "demo",
+        66,
         lambda ctx: ({"text": f"{len(ctx.compliance.lines)} lines judged"}, {}),
-        spec_lines=lambda ctx: [SpecLine("bench", "a bench line", "bench", 1, 2, "<=", "", "1")],
+        spec_lines=lambda ctx: [SpecLine("demo", "a demo line", "demo", 1, 2, "<=", "", "1")],
     )
-    monkeypatch.setattr(content, "discover", lambda: [*discover(), bench])
+    monkeypatch.setattr(content, "discover", lambda: [*discover(), demo])
     data, figures = collect(P, montecarlo_runs=4, sensitivity=_tiny_sensitivity())
-    assert data["sections"].index("bench") == data["sections"].index("margins") + 2
-    # its spec line joins the verdict (12 of the DesignSpec, 2 of "In water")
-    assert len(data["summary"]["lines"]) == 12 + 2 + 1
+    assert data["sections"].index("demo") == data["sections"].index("water") + 1
+    # its spec line joins the verdict (12 of the DesignSpec, 2 of "In water", 3 of the bench)
+    assert len(data["summary"]["lines"]) == 12 + 2 + 3 + 1
     out = tmp_path / "r.pdf"
     out.write_bytes(render(data, figures))
-    assert "Will it work on the bench?" in " ".join(_pages(out))
+    assert "A demonstration chapter" in " ".join(_pages(out))
 
 
 def test_fonts_are_embedded(paper_report):

@@ -39,7 +39,7 @@ from ..params.spec import DesignSpec
 from ..sampled import SampledAnalyser, Sampling, simulate_sampled
 from ..sampled.region import scale_range
 from .metrics import rmse
-from .scenarios import gust_study
+from .scenarios import gust_study, steady_state_sweep
 
 __all__ = ["TUNED", "BenchDesign", "bench_design", "bench_points", "bench_study", "tuned_design"]
 
@@ -77,6 +77,10 @@ class BenchDesign:
         pressure, on the paper's gust family (calibrated, not predicted).
     rmse_controlled_N, rmse_constant_pressure_N : float
         The two RMSEs, N.
+    steady_lift_error_N : float
+        Largest steady |F_l - F_ref| at the points, N, of the continuous loop
+        (:func:`wingctl.studies.scenarios.steady_state_sweep`; nonzero with a
+        leaky disturbance model).
     """
 
     label: str
@@ -89,6 +93,7 @@ class BenchDesign:
     rmse_ratio: float
     rmse_controlled_N: float
     rmse_constant_pressure_N: float
+    steady_lift_error_N: float
 
     def meets(self, spec: DesignSpec) -> dict[str, bool]:
         """Each bench requirement of ``spec``: stability, the e-skin scale range, the disk
@@ -158,7 +163,10 @@ def bench_design(label: str, params: WingParams, sampling: Sampling) -> BenchDes
     F_l = np.asarray(resp.signal("F_l"), float)
     rc = rmse(F_l[np.isfinite(F_l)], params.F_ref)
     ru = gust_study(params).metrics["rmse_uncontrolled"]
-    return BenchDesign(label, params, sampling, alphas, stable, margins, srange, rc / ru, rc, ru)
+    steady = float(np.max(np.abs(steady_state_sweep(params, alphas)["error_controlled"])))
+    return BenchDesign(
+        label, params, sampling, alphas, stable, margins, srange, rc / ru, rc, ru, steady
+    )
 
 
 def bench_study(

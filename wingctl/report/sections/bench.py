@@ -68,10 +68,10 @@ def _rows(designs, spec) -> list[dict]:
     ]
     for at, name in BREAK_NAMES.items():
         m = [d.margins[at] for d in designs]
+        if at != "theta_meas":  # the e-skin's gain range is the scale row above
+            ranges = [f"[{_f(x['gain_lo'])}, {_f(x['gain_hi'])}]" for x in m]
+            rows.append(row(f"{name}: gain range", "", ranges))
         rows += [
-            row(
-                f"{name}: gain range", "", [f"[{_f(x['gain_lo'])}, {_f(x['gain_hi'])}]" for x in m]
-            ),
             row(f"{name}: phase margin", "deg", [_f(x["phase_deg"]) for x in m]),
             row(
                 f"{name}: delay margin beyond the latency",
@@ -84,6 +84,13 @@ def _rows(designs, spec) -> list[dict]:
                 [_f(x["disk"]) for x in m],
             ),
         ]
+    rows.append(
+        row(
+            f"steady lift error at these alphas (spec {g(spec.steady_lift_error_max * 1e3, 2)})",
+            "mN",
+            [_f(d.steady_lift_error_N, 3, 1e3) for d in designs],
+        )
+    )
     rows.append(
         row(
             f"gust RMSE ratio, sampled ({CALIBRATED} gusts, N16; "

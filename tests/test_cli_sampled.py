@@ -1,6 +1,7 @@
 """The sensor-reality options of the CLI: --sample-rate, --latency, --eskin-scale, --eskin-bias."""
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -92,3 +93,41 @@ def test_every_command_refuses_bad_sampling(argv, capsys):
     assert main(argv) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("wingctl: error:"), err
+
+
+@pytest.mark.parametrize("g", [0.9, 1.1])
+def test_the_tuned_config_stays_stable_at_the_specs_corners_and_the_paper_s_does_not(g, tmp_path):
+    """Issue 12: ``wingctl simulate`` on the tuned configuration at the spec's worst corners
+    (100 Hz, 20 ms, e-skin slope 10 % off about the trim: g theta + (1 - g) theta*) settles
+    after a gust step; the paper's design at g = 0.9 is below its static limit 0.95 (L4)
+    and runs away to a pressure limit."""
+    from wingctl.model.statics import trim
+    from wingctl.params import WingParams
+
+    theta_star = trim(0.2, 0.0, WingParams()).theta  # both designs trim here (same wing)
+    t = np.round(np.arange(0, 30.0 + 1e-9, 0.01), 2)
+    a = np.where(t >= 1.0, 0.03, 0.0)
+    src = tmp_path / "alpha.csv"
+    src.write_text(
+        "t,alpha\n" + "".join(f"{x:.2f},{y!r}\n" for x, y in zip(t, a.tolist(), strict=True))
+    )
+    corner = ["--sample-rate", "100", "--latency", "0.02", "--eskin-scale", str(g)]
+    corner += ["--eskin-bias", repr(float((1.0 - g) * theta_star))]
+    runs = {}
+    tuned_toml = str(Path(__file__).resolve().parents[1] / "examples" / "tuned_100hz.toml")
+    for name, config in (("tuned", tuned_toml), ("paper", None)):
+        out = tmp_path / f"{name}.csv"
+        argv = ["simulate", "--alpha", str(src), "-o", str(out), "--seed", "0", *corner]
+        assert main(argv + (["--config", config] if config else [])) == 0
+        text = [ln for ln in out.read_text().splitlines() if not ln.startswith("#")]
+        runs[name] = read_columns(out, text[0].split(","))
+    tuned = runs["tuned"]
+    late = tuned["t"] >= 25.0
+    # settled: the last 5 s move less than 1 mN and the pressure is off its limits
+    assert np.ptp(tuned["F_l"][late]) < 1e-3
+    assert 0.0 < tuned["P_cmd"][-1] < 80000.0
+    paper_P = runs["paper"]["P_cmd"]
+    if g < 0.95:
+        assert paper_P[-1] in (0.0, 80000.0)  # ran away to a limit
+    else:
+        assert 0.0 < paper_P[-1] < 80000.0  # 1.1 is inside its range [0.975, 1.45]

@@ -43,12 +43,9 @@ import numpy as np
 from ..errors import SimulationError
 from ..system.compose import LoopModel
 from .compiler import compile_functions
+from .samples import JUMP_TOL, interval_masks, jump_samples, masks_of, sample_groups
 
 __all__ = ["JUMP_TOL", "Simulator", "Trajectory", "jump_samples", "masks_of"]
-
-#: A sample is a jump when some input's second difference there exceeds this fraction
-#: of the input's range over the run (module notes).
-JUMP_TOL = 1e-3
 
 #: Groups integrated by one call of a compiled batch function (per shape).
 _BATCH = {1: 64}
@@ -59,65 +56,6 @@ _EVAL_BATCH = 256
 
 #: A state beyond this many times its typical size means the run diverged.
 DIVERGENCE_BOUND = 1e9
-
-
-def masks_of(lm: LoopModel, input_labels, U: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """NaN samples of the droppable inputs turned into validity masks.
-
-    Returns
-    -------
-    (ndarray, ndarray)
-        ``U`` with NaN replaced by 0, and the masks (one row per droppable input)
-        on the samples.  An interval is valid only if both its ends are (a linear
-        interpolation with a missing end is missing): see :func:`interval_masks`.
-    """
-    U = np.array(U, dtype=float)
-    labels = list(input_labels)
-    M = np.ones((len(lm.droppable), U.shape[1]))
-    for r, name in enumerate(lm.droppable):
-        row = labels.index(name)
-        bad = np.isnan(U[row])
-        M[r, bad] = 0.0
-        U[row, bad] = 0.0
-    return U, M
-
-
-def interval_masks(M: np.ndarray) -> np.ndarray:
-    """Mask of each interval: valid only where both end samples are."""
-    return np.minimum(M[:, :-1], M[:, 1:]) if M.size else np.zeros((0, M.shape[1] - 1))
-
-
-def jump_samples(t: np.ndarray, U: np.ndarray, Mi: np.ndarray) -> np.ndarray:
-    """Boolean per sample: where a group must end (module notes)."""
-    N = t.size - 1
-    jump = np.zeros(N + 1, bool)
-    if N >= 2:
-        rng = np.ptp(U, axis=1) if U.size else np.zeros(0)
-        d2 = np.abs(np.diff(U, 2, axis=1)) if U.size else np.zeros((0, N - 1))
-        big = d2 > JUMP_TOL * np.where(rng > 0, rng, np.inf)[:, None]
-        jump[1:-1] = np.any(big, axis=0) if big.size else False
-        h = np.diff(t)
-        jump[1:-1] |= np.abs(np.diff(h)) > 1e-9 * h[1:]
-        if Mi.size:
-            jump[1:-1] |= np.any(Mi[:, 1:] != Mi[:, :-1], axis=0)
-    return jump
-
-
-def _groups(jump: np.ndarray, shapes: tuple[int, ...]) -> list[tuple[int, int]]:
-    """(first interval, shape) of each group: runs between jumps cut into the largest shapes
-    that fit (e.g. 16, then 4, then 1 intervals)."""
-    N = jump.size - 1
-    # runs of intervals between jumps: [start, end)
-    cuts = np.r_[0, np.flatnonzero(jump[1:N]) + 1, N]
-    out = []
-    for start, end in zip(cuts[:-1].tolist(), cuts[1:].tolist(), strict=True):
-        k, g = start, end - start
-        for shape in sorted(shapes, reverse=True):
-            m = g // shape
-            out += [(k + i * shape, shape) for i in range(m)]
-            k += m * shape
-            g -= m * shape
-    return out
 
 
 @dataclass
@@ -364,7 +302,7 @@ class Simulator:
         X[:, 0] = x0
         y0, v0 = lm.function("g")(x0, U[:, 0], M[:, 0], p)
         Y[:, 0], V[:, 0] = np.asarray(y0).ravel(), np.asarray(v0).ravel()
-        groups = _groups(jump_samples(t, U, Mi), tuple(self._shapes))
+        groups = sample_groups(jump_samples(t, U, Mi), tuple(self._shapes))
         z = np.asarray(x0, dtype=float) / sig
         calls = 0
         i = 0

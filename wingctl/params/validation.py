@@ -8,9 +8,11 @@ import numbers
 from dataclasses import field
 from typing import Any
 
+import numpy as np
+
 from ..errors import ParameterError
 
-__all__ = ["ParameterError", "check_field", "param", "range_text"]
+__all__ = ["ParameterError", "check_consistency", "check_field", "param", "range_text"]
 
 _INF = math.inf
 
@@ -125,3 +127,46 @@ def check_field(f: dataclasses.Field, value: Any) -> Any:
             )
         return tuple(check_real(f"{f.name}[{i}]", v, m) for i, v in enumerate(value))
     return check_real(f.name, value, m)
+
+
+def check_consistency(p) -> None:
+    """The checks of a WingParams that involve several fields (ranges, polynomials).
+
+    Raises
+    ------
+    ParameterError
+        Naming the fields, their values and what they must satisfy.
+    """
+    if not p.P_max > p.P_min:
+        raise ParameterError(f"P_max = {p.P_max!r} Pa must be greater than P_min = {p.P_min!r} Pa")
+    if not p.P_min <= p.P_hold <= p.P_max:
+        raise ParameterError(
+            f"P_hold = {p.P_hold!r} Pa is outside the pressure range "
+            f"[P_min, P_max] = [{p.P_min:g}, {p.P_max:g}] Pa"
+        )
+    s = np.linspace(0.0, 1.0, 201)
+    if np.any(np.polyval(p.h_poly, s) <= 0.0):
+        raise ParameterError(
+            f"h_poly = {p.h_poly!r} gives a non-positive half-thickness h(s) on "
+            "s in [0, 1]; the valid range is h(s) > 0 m on the whole tail"
+        )
+    P = np.linspace(p.P_min, p.P_max, 201)
+    if np.any(np.polyval(p.I_t_poly, P) <= 0.0):
+        raise ParameterError(
+            f"I_t_poly = {p.I_t_poly!r} gives a non-positive tube second moment "
+            f"I_t(P) on [P_min, P_max] = [{p.P_min}, {p.P_max}] Pa; valid: > 0 m^4"
+        )
+    dI = np.polyder(np.asarray(p.I_t_poly, dtype=float))
+    cand = [p.P_min, p.P_max]
+    for root in np.roots(np.polyder(dI)) if dI.size > 1 else []:
+        if abs(root.imag) < 1e-12 * max(1.0, abs(root)) and p.P_min < root.real < p.P_max:
+            cand.append(float(root.real))
+    slope = min(float(np.polyval(dI, c)) for c in cand)
+    if not slope > 0.0:
+        at = min(cand, key=lambda c: float(np.polyval(dI, c)))
+        raise ParameterError(
+            f"I_t_poly = {p.I_t_poly!r} is not increasing on [P_min, P_max] = "
+            f"[{p.P_min}, {p.P_max}] Pa (dI_t/dP = {slope:.3g} m^4/Pa at P = "
+            f"{at:.6g} Pa); the tubes must stiffen with pressure (Sec. II-C), so "
+            "that each tube stiffness k_a is reached by exactly one pressure (trim)"
+        )

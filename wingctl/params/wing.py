@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 
 from . import bounds as B
-from .validation import ParameterError, check_field, param, range_text
+from .validation import ParameterError, check_consistency, check_field, param, range_text
 
 __all__ = ["PAPER", "ParameterError", "WingParams"]
 
@@ -286,47 +286,7 @@ class WingParams:
     def __post_init__(self) -> None:
         for f in dataclasses.fields(self):
             object.__setattr__(self, f.name, check_field(f, getattr(self, f.name)))
-        self._check_consistency()
-
-    def _check_consistency(self) -> None:
-        if not self.P_max > self.P_min:
-            raise ParameterError(
-                f"P_max = {self.P_max!r} Pa must be greater than P_min = {self.P_min!r} Pa"
-            )
-        if not self.P_min <= self.P_hold <= self.P_max:
-            raise ParameterError(
-                f"P_hold = {self.P_hold!r} Pa is outside the pressure range "
-                f"[P_min, P_max] = [{self.P_min:g}, {self.P_max:g}] Pa"
-            )
-        s = np.linspace(0.0, 1.0, 201)
-        if np.any(np.polyval(self.h_poly, s) <= 0.0):
-            raise ParameterError(
-                f"h_poly = {self.h_poly!r} gives a non-positive half-thickness h(s) on "
-                "s in [0, 1]; the valid range is h(s) > 0 m on the whole tail"
-            )
-        P = np.linspace(self.P_min, self.P_max, 201)
-        if np.any(np.polyval(self.I_t_poly, P) <= 0.0):
-            raise ParameterError(
-                f"I_t_poly = {self.I_t_poly!r} gives a non-positive tube second moment "
-                f"I_t(P) on [P_min, P_max] = [{self.P_min}, {self.P_max}] Pa; valid: > 0 m^4"
-            )
-        dI = np.polyder(np.asarray(self.I_t_poly, dtype=float))
-        cand = [self.P_min, self.P_max]
-        for root in np.roots(np.polyder(dI)) if dI.size > 1 else []:
-            if (
-                abs(root.imag) < 1e-12 * max(1.0, abs(root))
-                and self.P_min < root.real < self.P_max
-            ):
-                cand.append(float(root.real))
-        slope = min(float(np.polyval(dI, c)) for c in cand)
-        if not slope > 0.0:
-            at = min(cand, key=lambda c: float(np.polyval(dI, c)))
-            raise ParameterError(
-                f"I_t_poly = {self.I_t_poly!r} is not increasing on [P_min, P_max] = "
-                f"[{self.P_min}, {self.P_max}] Pa (dI_t/dP = {slope:.3g} m^4/Pa at P = "
-                f"{at:.6g} Pa); the tubes must stiffen with pressure (Sec. II-C), so "
-                "that each tube stiffness k_a is reached by exactly one pressure (trim)"
-            )
+        check_consistency(self)
 
     # -- derived constants (cheap, computed on demand) -----------------------------------
     @property

@@ -51,7 +51,7 @@ from .covariance import (
     guarded_q,
 )
 from .ekf_checks import alpha_range_check, covariance_check
-from .process import ProcessModel, default_tuning, wing_process
+from .process import ProcessModel, default_tuning, extended_equations, wing_process
 
 __all__ = [
     "ProcessModel",
@@ -68,25 +68,6 @@ __all__ = [
 def leak_rates(model: ProcessModel) -> np.ndarray:
     """The leak rate 1/tau_d of each disturbance's model, 1/s (0: the paper's random walk)."""
     return np.array([0.0 if math.isinf(t) else 1.0 / t for t in model.leak], dtype=float)
-
-
-def _extended(model: ProcessModel, z, u_known, p_plant, rate):
-    """(f(z, u), h(z, u)) of the extended model, as expressions of z; ``rate`` holds the
-    leak rate of each disturbance (a block parameter, so a new leak needs no rebuild)."""
-    pl = model.plant
-    n_p = len(pl.states)
-    xp, d = z[:n_p], z[n_p:]
-    u = []
-    for name in pl.input_names:
-        if name in model.known:
-            u.append(u_known[model.known.index(name)])
-        else:
-            u.append(d[model.disturbances.index(name)])
-    u = ca.vertcat(*u)
-    ones = ca.SX.ones(pl.m.numel())
-    dx, y = ca.substitute([pl.dx, pl.y], [pl.x, pl.u, pl.m, pl.p], [xp, u, ones, p_plant])
-    f = ca.vertcat(dx, *[-rate[i] * d[i] for i in range(len(model.disturbances))])
-    return f, y[pl.output_names.index(model.measured)]
 
 
 def ekf_model(
@@ -123,7 +104,7 @@ def ekf_model(
         z = ca.vertcat(*[v.x[e] for e in est])
         S6 = ca.vertcat(*[v.x[c] for c in cov])
         u_known = [v.u[k] for k in model.known]
-        f, h = _extended(model, z, u_known, v.p.plant, v.p.leak_rate)
+        f, h = extended_equations(model, z, u_known, v.p.plant, v.p.leak_rate)
         A = ca.jacobian(f, z)
         C = ca.jacobian(h, z)
         S = ca.SX(n, n)
@@ -176,7 +157,7 @@ def extended_linear(model: ProcessModel) -> ca.Function:
     uk = ca.SX.sym("u", len(model.known))
     pp = ca.SX.sym("p", model.plant.param_values.size)
     rate = ca.SX.sym("leak_rate", len(model.disturbances))
-    f, h = _extended(model, z, [uk[i] for i in range(len(model.known))], pp, rate)
+    f, h = extended_equations(model, z, [uk[i] for i in range(len(model.known))], pp, rate)
     return ca.Function(
         "ekf_linear", [z, uk, pp, rate], [f, h, ca.jacobian(f, z), ca.jacobian(h, z)]
     )

@@ -15,6 +15,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import casadi as ca
 import numpy as np
 
 from ..blocks.base import BlockModel
@@ -27,6 +28,7 @@ __all__ = [
     "LAG_RELATIVE_ERROR",
     "ProcessModel",
     "default_tuning",
+    "extended_equations",
     "wing_process",
 ]
 
@@ -178,3 +180,37 @@ def default_tuning(model: ProcessModel, params: WingParams) -> tuple[np.ndarray,
     Q = np.diag([q_th, q_thd, *q_lag, q_a])
     P0 = np.diag([p_th, p_thd, *p_lag, p_a])
     return Q, P0
+
+
+def extended_equations(model: ProcessModel, z, u_known, p_plant, rates):
+    """(f, h) of the extended model: the plant block's expressions with the disturbances
+    as states, ``d' = -rate d``.
+
+    Parameters
+    ----------
+    model : ProcessModel
+        The process model.
+    z : casadi SX or MX
+        The extended state [plant states, disturbances].
+    u_known : sequence
+        The known inputs, in ``model.known`` order (symbols or numbers).
+    p_plant : casadi SX, MX or DM
+        The plant block's parameter vector.
+    rates : sequence
+        The leak rate of each disturbance, 1/s (symbols or numbers; 0 for the paper's
+        random walk); a block parameter, so a new leak needs no rebuild.
+
+    Returns
+    -------
+    (f, h)
+        The extended state derivative and the measured output, as expressions.
+    """
+    pl = model.plant
+    n_p = len(pl.states)
+    u = [
+        u_known[model.known.index(n)] if n in model.known else z[n_p + model.disturbances.index(n)]
+        for n in pl.input_names
+    ]
+    dx, y = pl.functions()(z[:n_p], ca.vertcat(*u), ca.DM.ones(pl.m.numel()), p_plant)
+    f = ca.vertcat(dx, *[-rates[i] * z[n_p + i] for i in range(len(model.disturbances))])
+    return f, y[pl.output_names.index(model.measured)]

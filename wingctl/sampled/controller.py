@@ -62,10 +62,10 @@ from ..observers.covariance import (
     covariance_to_states,
     guarded_q,
 )
-from ..observers.process import ProcessModel, default_tuning, wing_process
+from ..observers.process import ProcessModel, default_tuning, extended_equations, wing_process
 from ..params import WingParams
 from .sampling import Sampling
-from .step import build_step, folded_step, process_equations, rk4_substeps
+from .step import build_step, folded_step, rk4_substeps
 
 __all__ = ["SampledController", "controller_step"]
 
@@ -216,7 +216,7 @@ def _cov_map(c: SampledController) -> ca.Function:
     p = ca.SX.sym("p", c.p.size)
     a, b = c.p_slices["plant"]
     r0, r1 = c.p_slices["leak_rate"]
-    f, h = process_equations(c.process, x[:n], [P], p[a:b], p[r0:r1])
+    f, h = extended_equations(c.process, x[:n], [P], p[a:b], p[r0:r1])
     xn = c.step_p(x, h, P, 0.0, p)[0]  # zero innovation: the covariance at rest
     s_next = xn[n : n + nc]
     return ca.Function(
@@ -245,7 +245,7 @@ def _rest_functions(c: SampledController) -> tuple[ca.Function, ca.Function]:
     a, b = c.p_slices["plant"]
     pp = ca.SX.sym("pp", b - a)
     rates = ca.SX.sym("r", len(model.disturbances))
-    f, h = process_equations(model, z, [P], pp, rates)
+    f, h = extended_equations(model, z, [P], pp, rates)
     args = [z, P, y, pp, rates]
     return (
         ca.Function("rest", args, [ca.vertcat(f, h - y)]),
@@ -380,7 +380,7 @@ def _spectral_radius(model: ProcessModel, params: WingParams, parts) -> float:
 
     ss = controlled_steady_state(params.F_ref, 0.0, params)
     z = ca.SX.sym("z", model.size)
-    f, _ = process_equations(model, z, [ss.P], parts["plant"], parts["leak_rate"])
+    f, _ = extended_equations(model, z, [ss.P], parts["plant"], parts["leak_rate"])
     pl = model.plant
     zz = np.zeros(model.size)
     if pl.rest is not None:

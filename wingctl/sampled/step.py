@@ -16,13 +16,12 @@ import casadi as ca
 import numpy as np
 
 from ..blocks.base import BlockModel
-from ..observers.process import ProcessModel
+from ..observers.process import ProcessModel, extended_equations
 
 __all__ = [
     "RK4_LAMBDA_H",
     "build_step",
     "folded_step",
-    "process_equations",
     "rk4_substep",
     "rk4_substeps",
 ]
@@ -35,20 +34,6 @@ def rk4_substeps(rho: float, duration: float) -> int:
     """RK4 substeps over ``duration`` (s) for a fastest mode of ``rho`` (1/s): ``|lambda h|
     <= RK4_LAMBDA_H`` (at least 1)."""
     return max(1, math.ceil(rho * duration / RK4_LAMBDA_H - 1e-9))
-
-
-def process_equations(model: ProcessModel, z, u_known, p_plant, rates):
-    """(f, h) of the extended model of a process model: the plant block's expressions with
-    the disturbances as states, ``d' = -rate d`` (``rates``: symbols or numbers, 1/s)."""
-    pl = model.plant
-    n_p = len(pl.states)
-    u = [
-        u_known[model.known.index(n)] if n in model.known else z[n_p + model.disturbances.index(n)]
-        for n in pl.input_names
-    ]
-    dx, y = pl.functions()(z[:n_p], ca.vertcat(*u), ca.DM.ones(pl.m.numel()), p_plant)
-    f = ca.vertcat(dx, *[-rates[i] * z[n_p + i] for i in range(len(model.disturbances))])
-    return f, y[pl.output_names.index(model.measured)]
 
 
 def build_step(
@@ -110,7 +95,7 @@ def build_step(
 
     # the process model's f, h and their Jacobians, once, as functions of (z, P)
     zs, Ps = ca.SX.sym("z", n), ca.SX.sym("P")
-    f, h = process_equations(model, zs, [Ps], pp, rates)
+    f, h = extended_equations(model, zs, [Ps], pp, rates)
     fh = ca.Function("fh", [zs, Ps, p], [f, h, ca.jacobian(f, zs), ca.jacobian(h, zs)])
     # -- update (Joseph form), masked for a dropped sample
     valid = ca.fabs(th) < math.inf

@@ -97,7 +97,9 @@ def torn_loop(
     )
 
 
-def linearize(sys: ct.InterconnectedSystem, x0, u0, *, name: str | None = None) -> ct.StateSpace:
+def linearize(
+    sys: ct.InterconnectedSystem, x0, u0, *, name: str | None = None, model=None
+) -> ct.StateSpace:
     """The exact linearisation of a loop of wingctl blocks, with its signal names.
 
     The Jacobians of the loop's composed equations
@@ -113,13 +115,15 @@ def linearize(sys: ct.InterconnectedSystem, x0, u0, *, name: str | None = None) 
         State and input at which to linearise (need not be an equilibrium).
     name : str, optional
         Name of the result (default ``<name>_lin``).
+    model : LoopModel, optional
+        ``loop_model(sys)``, if already built (its compiled Jacobian is reused).
 
     Returns
     -------
     control.StateSpace
         With the signal and state names of ``sys``.
     """
-    lm = loop_model(sys)
+    lm = loop_model(sys) if model is None else model
     m = np.ones(lm.m.numel())
     A, B, C, D = (
         np.array(v, dtype=float)

@@ -154,7 +154,7 @@ def _from_state(loop, x, u, source: str) -> OperatingPoint:
 
 
 def operating_point(
-    F_ref: float, alpha: float, params: WingParams | None = None, *, loop=None
+    F_ref: float, alpha: float, params: WingParams | None = None, *, loop=None, model=None
 ) -> OperatingPoint:
     """The closed loop's equilibrium at (F_ref, alpha), in closed form.
 
@@ -168,6 +168,8 @@ def operating_point(
         Default: the paper's wing.
     loop : control.InterconnectedSystem, optional
         A ``closed_loop(params)`` already built (saves rebuilding it).
+    model : LoopModel, optional
+        ``loop_model(loop)``, if already built (its compiled functions are reused).
 
     Returns
     -------
@@ -195,7 +197,7 @@ def operating_point(
     u = np.array([F_ref, alpha, 0.0])
     # trim_state finds the trim (wingctl.trim) and, for an unreachable reference,
     # the saturated steady state instead: that is refused here
-    x = trim_state(loop, u)
+    x = trim_state(loop, u, model=model)
     op = _from_state(loop, x, u, "trim")
     if not p.P_min + SATURATION_GUARD_PA < op.P < p.P_max - SATURATION_GUARD_PA:
         trim(F_ref, alpha, p)  # raises UnreachableLiftError naming the lift range

@@ -183,6 +183,7 @@ class Analyser:
             )
             self.torn = torn_loop(self.params, Q, R, observer=observer, sensor=sensor)
         self._model = loop_model(self.loop)
+        self._torn_model = loop_model(self.torn)
         obs = next(s for s in self.loop.syslist if s.model.info.get("role") == "observer")
         self.observer_info = obs.model.info
         self._sigma_idx = [
@@ -191,7 +192,7 @@ class Analyser:
 
     def operating_point(self, F_ref: float, alpha: float) -> OperatingPoint:
         """:func:`~wingctl.analysis.operating.operating_point` on this wing."""
-        return operating_point(F_ref, alpha, loop=self.loop)
+        return operating_point(F_ref, alpha, loop=self.loop, model=self._model)
 
     def torn_inputs(self, op: OperatingPoint) -> np.ndarray:
         """The torn loop's input vector at an operating point (the loop's own signals)."""
@@ -211,7 +212,9 @@ class Analyser:
 
     def linearize(self, op: OperatingPoint) -> ct.StateSpace:
         """The torn loop linearised at ``op`` (exact, named signals)."""
-        return linearize(self.torn, op.state, self.torn_inputs(op), name="torn_loop_lin")
+        return linearize(
+            self.torn, op.state, self.torn_inputs(op), name="torn_loop_lin", model=self._torn_model
+        )
 
     def analyse(self, F_ref: float | None = None, alpha: float = 0.0) -> LinearAnalysis:
         """Trim at (F_ref, alpha) and analyse; F_ref defaults to ``params.F_ref``.

@@ -131,3 +131,35 @@ def test_the_tuned_config_stays_stable_at_the_specs_corners_and_the_paper_s_does
         assert paper_P[-1] in (0.0, 80000.0)  # ran away to a limit
     else:
         assert 0.0 < paper_P[-1] < 80000.0  # 1.1 is inside its range [0.975, 1.45]
+
+
+def test_eskin_drift_is_a_growing_bias_and_the_budget_says_when_it_breaks(tmp_path, capsys):
+    """A drift of r rad/s is a bias r t (disturbances.eskin_drift). A ramp through a stable
+    loop comes out as a ramp of the same slope times the DC gain once the transients have
+    died (the slowest closed-loop mode is -1 rad/s: after 10 s they are below e^-10), so
+    the lift falls at the budget's -14.6 mN per mrad (L7) times r; and analyse says when
+    the bias leaves its budget's range."""
+    from wingctl.disturbances.noise import eskin_drift
+
+    np.testing.assert_allclose(eskin_drift([1.0, 2.0, 4.0], 2e-3, start=2.0), [0, 0, 4e-3])
+    t = np.round(np.arange(0, 20.0 + 1e-9, 0.01), 2)
+    src = tmp_path / "alpha.csv"
+    src.write_text("t,alpha\n" + "".join(f"{x:.2f},0.0\n" for x in t))
+    out = tmp_path / "o.csv"
+    rate = 1e-5  # rad/s: 0.2 mrad after 20 s, where the budget's map is linear to 1 %
+    argv = ["simulate", "--alpha", str(src), "-o", str(out), "--seed", "0"]
+    assert main([*argv, "--eskin-drift", repr(rate)]) == 0
+    text = [ln for ln in out.read_text().splitlines() if not ln.startswith("#")]
+    F = read_columns(out, text[0].split(","))["F_l"]
+    assert "eskin_drift_rad_s = 1e-05" in out.read_text()
+    capsys.readouterr()
+    assert main(["analyse", "--json", "--eskin-drift", repr(rate)]) == 0
+    sb = json.loads(capsys.readouterr().out)["sensor_budget"]
+    late = t >= 10.0
+    slope = np.polyfit(t[late], F[late], 1)[0]
+    # the static map bends (1 mrad of bias costs 13.9 mN, its slope at 0 is 14.6 mN/mrad):
+    # over 0.2 mrad the slope changes by about 1 %
+    assert slope == pytest.approx(sb["lift_error_per_mrad_N"] * 1e3 * rate, rel=0.02)
+    assert sb["drift_time_to_limit_s"] == pytest.approx(sb["bias_range_rad"][1] / rate)
+    assert main(["simulate", "--alpha", str(src), "-o", str(out), "--eskin-drift", "1"]) == 2
+    assert "--eskin-drift" in capsys.readouterr().err

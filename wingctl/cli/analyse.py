@@ -6,6 +6,7 @@ import json
 import math
 
 from ._main import add_alpha, add_config, add_hydro, add_lift_ref, load_params
+from .options import add_numeric
 from .sampling import add_sampling, sampling_from
 
 HELP_JSON = (
@@ -35,6 +36,13 @@ def register(sub) -> None:
         "0.1, 0.15, 0.2, 0.25, 0.3 N (or --lift-ref only) and print the table",
     )
     add_sampling(p)
+    add_numeric(
+        p,
+        "--eskin-drift",
+        default=0.0,
+        what="e-skin drift rate: how long until the growing bias leaves the e-skin budget "
+        "(sensor_budget.drift_time_to_limit_s)",
+    )
     p.add_argument("--json", action="store_true", help=HELP_JSON)
     p.set_defaults(func=run)
 
@@ -75,6 +83,11 @@ def run(args) -> int:
     res = an.analyse(args.lift_ref, alpha)
     s = res.summary()
     s.update(robustness_summary(res, an.params))
+    if args.eskin_drift and s["sensor_budget"] is not None:
+        s["sensor_budget"]["drift_rad_s"] = args.eskin_drift
+        s["sensor_budget"]["drift_time_to_limit_s"] = _drift_time(
+            s["sensor_budget"]["bias_range_rad"], args.eskin_drift
+        )
     sampled = None
     if sampling is not None:
         sampled = _sampled(params, sampling, res.op.F_ref, alpha, scale, bias)
@@ -86,6 +99,12 @@ def run(args) -> int:
     if sampled is not None:
         print(_sampled_text(sampled))
     return 0
+
+
+def _drift_time(bias_range, rate: float) -> float | None:
+    """Seconds until a bias growing at ``rate`` (rad/s) from 0 leaves ``bias_range``."""
+    end = bias_range[1] if rate > 0 else bias_range[0]
+    return None if end is None else float(end / rate)
 
 
 def _sampled(params, sampling, F_ref, alpha, scale, bias) -> dict:
@@ -195,6 +214,11 @@ def _text(res, s: dict, hydro: str = "quasi-steady") -> str:
             f"  steady lift error {sb['lift_error_per_mrad_N'] * 1e3:.1f} mN per mrad of bias, "
             f"{sb['lift_error_per_percent_scale_N'] * 1e3:.1f} mN per percent of scale",
         ]
+        if sb.get("drift_time_to_limit_s") is not None:
+            lines.append(
+                f"  a drift of {sb['drift_rad_s']:g} rad/s leaves the bias range after "
+                f"{sb['drift_time_to_limit_s']:.4g} s"
+            )
     return "\n".join(lines)
 
 

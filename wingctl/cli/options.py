@@ -225,6 +225,16 @@ _TABLE = [
         hint=degrees_hint,
     ),
     NumericOption(
+        "--eskin-drift",
+        "e-skin drift: the bias b grows at this rate from the start of the run",
+        "rad/s",
+        -1e-2,
+        1e-2,
+        why="10 mrad/s would move the bias by a whole e-skin budget (about 20 mrad, L7) "
+        "in 2 s: far beyond any creep of a silicone sensor, more likely a unit slip",
+        metavar="RAD_PER_S",
+    ),
+    NumericOption(
         "--posterior",
         "MCMC steps per walker of the posterior check",
         "",

@@ -79,6 +79,7 @@ def register(sub) -> None:
         what="e-skin dropout from T0 to T1 (repeatable): the observer predicts without "
         "correcting and the controller uses the estimate",
     )
+    add_numeric(p, "--eskin-drift", default=0.0)
     add_numeric(p, "--seed", default_text="a fresh random seed, recorded in the output")
     p.add_argument(
         "--solver",
@@ -104,7 +105,7 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
-    from ..disturbances.noise import eskin_noise
+    from ..disturbances.noise import eskin_drift, eskin_noise
     from ..io import read_time_series, write_columns
     from ..model.lift import lift_inverse
     from ..sim import simulate
@@ -121,6 +122,8 @@ def run(args) -> int:
     F_ref = p.F_ref if args.lift_ref is None else args.lift_ref
     seed = args.seed if args.seed is not None else secrets.randbelow(SEED_MAX + 1)
     noise = eskin_noise(t, args.noise_std, rate=args.noise_rate, seed=seed, dropouts=args.dropout)
+    if args.eskin_drift:
+        noise = noise + eskin_drift(t, args.eskin_drift)  # a dropout's NaN stays NaN
     scale, bias = args.eskin_scale, args.eskin_bias
     if sampling is not None:
         if args.mode != "controlled":
@@ -207,6 +210,7 @@ def _provenance(args, p, F_ref: float, seed: int) -> dict:
     if args.noise_rate is not None:
         rec["noise_rate_Hz"] = float(args.noise_rate)
     rec["dropouts_s"] = [[float(a), float(b)] for a, b in args.dropout]
+    rec["eskin_drift_rad_s"] = float(args.eskin_drift)
     rec["solver"] = str(args.solver)
     rec["units"] = dict(UNITS)
     return rec

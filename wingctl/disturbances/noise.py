@@ -1,4 +1,4 @@
-"""E-skin measurement noise and dropouts, generated outside the ODE.
+"""E-skin measurement noise, dropouts and drift, generated outside the ODE.
 
 The solver must never see randomness: noise is drawn once, on the time grid
 of the run, and enters the e-skin block as the ``theta_noise`` input.
@@ -27,7 +27,7 @@ from numpy.typing import ArrayLike
 
 from ..errors import ParameterError
 
-__all__ = ["eskin_noise"]
+__all__ = ["eskin_drift", "eskin_noise"]
 
 
 def _real(name: str, value, unit: str) -> float:
@@ -140,3 +140,50 @@ def eskin_noise(
             )
         out[hit] = np.nan
     return out
+
+
+def eskin_drift(t: ArrayLike, rate: float, start: float | None = None) -> np.ndarray:
+    """A slow e-skin drift as a ``theta_noise`` input signal, rad: a ramp of the bias.
+
+    The e-skin's offset creeps (temperature, hydration, creep of the silicone),
+    which to the loop is a bias growing at ``rate``:
+    ``rate * max(t - start, 0)``.  It adds to :func:`eskin_noise` (the two
+    enter the e-skin block as one ``theta_noise`` input), so it needs no state
+    of its own and every loop keeps its steady states and poles.  The e-skin
+    error budget (:func:`wingctl.analysis.sensor_budget`) says how far the
+    bias may go: a drift leaves it after ``bias_range / rate`` s.
+
+    Parameters
+    ----------
+    t : array_like
+        The run's time grid, s (strictly increasing, finite).
+    rate : float
+        Drift rate, rad/s (finite; either sign; 0 gives zeros).
+    start : float, optional
+        When the drift starts, s (default ``t[0]``).
+
+    Returns
+    -------
+    ndarray
+        Same shape as ``t``, rad.
+
+    Raises
+    ------
+    ParameterError
+        A non-finite ``rate`` or ``start``, or a bad time grid.
+
+    Examples
+    --------
+    >>> eskin_drift([0.0, 10.0, 20.0], 1e-4)
+    array([0.   , 0.001, 0.002])
+    """
+    t = np.asarray(t, dtype=float)
+    if t.ndim != 1 or t.size < 1 or not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
+        raise ParameterError("t must be a 1-D array of strictly increasing finite times, s")
+    rate = _real("the e-skin drift rate", rate, "rad/s")
+    if not math.isfinite(rate):
+        raise ParameterError(f"the e-skin drift rate = {rate!r} rad/s must be finite")
+    t0 = float(t[0]) if start is None else _real("the drift start", start, "s")
+    if not math.isfinite(t0):
+        raise ParameterError(f"the drift start = {t0!r} s must be finite")
+    return rate * np.maximum(t - t0, 0.0)

@@ -165,3 +165,14 @@ def test_hydrodynamics_fields_round_trip_through_toml(tmp_path):
     with pytest.raises(ParameterError, match="gust_lift = 'sears' is not valid") as exc:
         WingParams.from_toml(path)
     assert str(path) in str(exc.value)
+
+
+def test_json_null_stands_for_inf_only_where_inf_is_valid():
+    """A calibration result's config comes from JSON, which writes inf as null: T_alpha =
+    null is the paper's "no leak" (inf); null in any other field is still an error."""
+    from wingctl.params.toml import params_from_dict
+
+    p = params_from_dict(WingParams, {"observer": {"T_alpha": None}}, "result.json")
+    assert p.T_alpha == math.inf and p == WingParams()
+    with pytest.raises(ParameterError, match="E_w"):
+        params_from_dict(WingParams, {"material": {"E_w": None}}, "result.json")

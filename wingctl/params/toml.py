@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import dataclasses
 import difflib
+import math
 import tomllib
 from pathlib import Path
 from typing import Any
@@ -174,7 +175,12 @@ def params_from_toml(cls, path: str | Path):
 
 
 def params_from_dict(cls, data: dict[str, Any], source: str = "configuration"):
-    """Build a WingParams from a (possibly sectioned) mapping."""
+    """Build a WingParams from a (possibly sectioned) mapping.
+
+    A mapping read from JSON (a calibration result's ``config``) has no infinity:
+    wingctl writes inf as null there, so None stands for inf in a field that
+    accepts inf (``T_alpha``, the paper's "no leak"); anywhere else None is an error.
+    """
     fields = {f.name: f for f in dataclasses.fields(cls)}
     sections = {f.metadata["section"] for f in fields.values()} - {""}
     flat: dict[str, Any] = {}
@@ -198,6 +204,8 @@ def params_from_dict(cls, data: dict[str, Any], source: str = "configuration"):
             raise ParameterError(
                 f"{source}: key {key!r} belongs in [{want}], not [{where.rstrip('.')}]"
             )
+        if value is None and fields[key].metadata.get("inf_ok"):
+            value = math.inf
         flat[key] = value
 
     calibration = None

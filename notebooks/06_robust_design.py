@@ -65,7 +65,7 @@ print(
 # $I_{k+1} = I_k + T\,(k_i e_k + k_t (P_{cmd,k} - P_{raw,k}))$ with saturation and
 # anti-windup as in the continuous block. The command is held for one period and reaches
 # the actuator $L$ seconds after its sample. All of it is one CasADi function, the same one
-# the exported C runs (notes S1–S9).
+# the exported C runs (notes S1–S8).
 #
 # Linearised at the trim, the plant is discretised exactly (zero-order hold, the latency
 # splitting the hold interval) and closed with the Jacobian of that function. Broken at

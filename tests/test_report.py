@@ -169,7 +169,8 @@ def test_bench_section_judges_both_designs_on_the_sampled_loop(pages, paper_repo
     b = bench_design("paper's design", P, Sampling(100.0, 0.02))
     assert f"[{b.scale_range[0]:.4g}, {b.scale_range[1]:.4g}]" in chapter
     assert b.scale_range[0] > 0.95  # the static limit, worse at the envelope's ends
-    assert "Each mrad of bias costs" in chapter and "Verdict." in chapter
+    assert "Each mrad of bias moves the steady lift by" in chapter and "Verdict." in chapter
+    assert "paper's design: fails stability over the spec's e-skin scale range" in chapter
     lines = {ln["name"]: ln for ln in paper_report[0]["summary"]["lines"]}
     assert not lines["lowest stable e-skin scale"]["passed"]
     assert not lines["disk margin at every break"]["passed"]

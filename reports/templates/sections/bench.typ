@@ -7,7 +7,7 @@ reading a perfect e-skin. On the bench they run on a processor at #d.rate_hz Hz,
 e-skin with a latency of #d.latency_ms ms, and the e-skin's scale and bias drift. Here the
 design is judged on that loop: a continuous-discrete EKF (Joseph update at each sample, RK4
 prediction between), the lift inversion and a backward-Euler PI, with the pressure command
-held between samples and applied after the latency (notes S1-S9). The margins come from the
+held between samples and applied after the latency (notes S1-S8). The margins come from the
 exact discrete linearisation at #d.F_ref N and alpha = #d.alphas_deg deg (worst over them),
 the gust ratio from a nonlinear sampled run.
 
@@ -29,8 +29,8 @@ tolerated beyond the latency.]
 #if d.budget.available [
   With the continuous loop, a true e-skin error (the reading g theta + b, the steady state
   moving with it) leaves a steady state inside the pressure limits for a scale in
-  #d.budget.scale and a bias in #d.budget.bias mrad. Each mrad of bias costs
-  #d.budget.per_mrad mN of steady lift, each percent of scale #d.budget.per_percent mN
+  #d.budget.scale and a bias in #d.budget.bias mrad. Each mrad of bias moves the steady
+  lift by #d.budget.per_mrad mN, each percent of scale by #d.budget.per_percent mN
   (notes L4, L7).
 ] else [
   The budget's static reading does not apply to this design: #d.budget.note

@@ -23,6 +23,14 @@ from ...studies.reproduce import CALIBRATED
 from ..format import g
 from . import Section
 
+#: How the verdict names each bench requirement of :meth:`BenchDesign.meets`.
+REQUIREMENTS = {
+    "stable": "stability with the ideal e-skin",
+    "eskin_scale_range": "stability over the spec's e-skin scale range",
+    "disk_margin": "the disk margin at every break",
+    "delay_margin": "the delay margin beyond the latency",
+}
+
 BREAK_NAMES = {"P_cmd": "pressure command", "theta_meas": "e-skin", "P_meas": "pressure sensor"}
 
 
@@ -122,11 +130,11 @@ def _verdict(designs, spec) -> str:
     out = []
     for d in designs:
         met = d.meets(spec)
-        failed = [k.replace("_", " ") for k, ok in met.items() if not ok]
+        failed = [REQUIREMENTS[k] for k, ok in met.items() if not ok]
         if not failed:
             out.append(f"{d.label}: meets every bench requirement.")
         else:
-            out.append(f"{d.label}: fails {', '.join(failed)}.")
+            out.append(f"{d.label}: fails {'; '.join(failed)}.")
     return " ".join(out)
 
 

@@ -31,7 +31,7 @@ from ..blocks import eskin
 from ..blocks.base import resolve
 from ..errors import OperatingPointError
 from ..params import WingParams
-from ..system import gust_loop, loop_model
+from ..system import CLOSED_LOOP_OUTPUTS, gust_loop, loop_model
 from ..system.compose import LoopModel
 from .controller import SampledController, controller_step
 from .sampling import Sampling
@@ -41,18 +41,7 @@ __all__ = ["OUTPUTS", "SampledLoop", "sampled_loop"]
 
 #: The signals :func:`period_map` reports at each sample instant (the continuous loop's
 #: names, plus the command the actuator is holding just after t_k).
-OUTPUTS = (
-    "theta",
-    "F_l",
-    "alpha_hat",
-    "theta_ref",
-    "P",
-    "P_cmd",
-    "theta_hat",
-    "theta_dot_hat",
-    "theta_meas",
-    "P_cmd_applied",
-)
+OUTPUTS = (*CLOSED_LOOP_OUTPUTS, "P_cmd_applied")
 #: Per-period inputs of :func:`period_map`, stacked in this order.
 PERIOD_INPUTS = ("F_ref", "alpha", "alpha_next", "theta_noise", "valid")
 

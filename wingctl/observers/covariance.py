@@ -27,6 +27,7 @@ __all__ = [
     "covariance_to_states",
     "floor_process_noise",
     "guarded_q",
+    "smallest_eigenvalue",
 ]
 
 #: Default initial covariance of [theta, theta_dot, alpha]: curvature known to
@@ -84,6 +85,44 @@ def covariance_from_states(s: np.ndarray) -> np.ndarray:
     out[..., i, j] = s
     out[..., j, i] = s
     return out
+
+
+def smallest_eigenvalue(S: np.ndarray, stride: int = 32) -> tuple[float, int]:
+    """The smallest eigenvalue over a series of symmetric matrices, and its index.
+
+    Exact (LAPACK's ``eigvalsh``), but computed only where it can be the smallest:
+    the eigenvalues of every ``stride``-th matrix (the anchors) bound those of the
+    matrices between them, since by Weyl's inequality (Horn & Johnson, *Matrix
+    Analysis*, Thm 4.3.1) |lambda_min(A) - lambda_min(B)| <= ||A - B||_2 <=
+    ||A - B||_F.  A matrix whose bound lies above the smallest value found cannot
+    hold the minimum and is skipped; on a covariance that moves smoothly between
+    samples that is nearly all of them.
+
+    Parameters
+    ----------
+    S : ndarray (N, n, n)
+        Symmetric matrices.
+    stride : int
+        Spacing of the anchors.
+
+    Returns
+    -------
+    (float, int)
+        The smallest eigenvalue (units of ``S``) and the first index where it occurs.
+    """
+    S = np.asarray(S, dtype=float)
+    N = S.shape[0]
+    anchors = np.arange(0, N, stride)
+    lam_a = np.linalg.eigvalsh(S[anchors])[:, 0]
+    # each matrix against its nearest anchor
+    near = np.minimum((np.arange(N) + stride // 2) // stride, anchors.size - 1)
+    dist = np.sqrt(np.sum((S - S[anchors[near]]) ** 2, axis=(1, 2)))
+    bound = lam_a[near] - dist
+    best = float(lam_a.min())
+    cand = np.flatnonzero(bound <= best)
+    lam = np.linalg.eigvalsh(S[cand])[:, 0]
+    k = int(np.argmin(lam))
+    return float(lam[k]), int(cand[k])
 
 
 def _square(name: str, value, unit: str, n: int = 3) -> np.ndarray:

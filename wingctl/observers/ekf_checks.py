@@ -8,7 +8,7 @@ import numpy as np
 
 from ..blocks.base import Finding
 from ..errors import CovarianceWarning, EstimateRangeWarning
-from .covariance import covariance_from_states
+from .covariance import covariance_from_states, smallest_eigenvalue
 
 __all__ = ["alpha_range_check", "covariance_check"]
 
@@ -21,9 +21,8 @@ def covariance_check(view) -> list[Finding]:
     """
     names = view.model.info["covariance"]
     S = covariance_from_states(np.stack([view.states[c] for c in names], axis=-1))
-    lam = np.linalg.eigvalsh(S)[:, 0]
-    k = int(np.argmin(lam))
-    value, when = float(lam[k]), float(view.t[k])
+    value, k = smallest_eigenvalue(S)
+    when = float(view.t[k])
     data = {"min_covariance_eigenvalue": (value, when)}
     if value > 0.0:
         return [Finding("info", CovarianceWarning, "", data)]

@@ -1,12 +1,16 @@
 """C compilation of CasADi functions, cached on disk by the hash of the generated source.
 
 The simulation engine generates C for its integration functions with CasADi's
-code generator and compiles them with the system C compiler into a shared
-library, loaded back with ``casadi.external``.  The library is named after the
-SHA-256 of the source, the compiler flags and the CasADi version, so an
-unchanged loop is compiled once per machine; a changed block gives new source
-and a new library.  Libraries are written to a temporary name and renamed, so
-concurrent processes (Monte Carlo workers) never load a half-written file.
+code generator and compiles them with the system C compiler into shared
+libraries, loaded back with ``casadi.external``.  The functions are split into as
+many libraries as the machine has cores, compiled in parallel: each library holds
+several functions, which share one copy of CasADi's integrator runtime in it (it
+is most of the source), so two libraries of two integrators compile in 2.2 s
+where four of one took 3.2 s on two cores (benchmarks/run.py, P6).  A library is
+named after the SHA-256 of its source, the compiler flags and the CasADi version,
+so an unchanged loop is compiled once per machine; a changed block gives new
+source and a new library.  Libraries are written to a temporary name and renamed,
+so concurrent processes (Monte Carlo workers) never load a half-written file.
 
 Where no C compiler is found (or ``WINGCTL_NO_COMPILE=1``), the functions run
 in CasADi's virtual machine instead: the same numbers, several times slower.
@@ -53,12 +57,26 @@ def compiler() -> str | None:
     return shutil.which(os.environ.get("CC", "cc")) or shutil.which("gcc")
 
 
-def _source(function: ca.Function, name: str) -> str:
+def _source(functions: Sequence[ca.Function], name: str) -> str:
     cg = ca.CodeGenerator(f"{name}.c", {"with_header": False})
-    cg.add(function)
+    for f in functions:
+        cg.add(f)
     with tempfile.TemporaryDirectory() as d:
         cg.generate(d + os.sep)
         return (Path(d) / f"{name}.c").read_text()
+
+
+def _partition(functions: Sequence[ca.Function], parts: int) -> list[list[int]]:
+    """Indices of the functions in ``parts`` groups of about equal compile work (by the
+    length of each one's own C source, largest first)."""
+    size = [len(_source([f], f.name())) for f in functions]
+    groups: list[list[int]] = [[] for _ in range(max(1, min(parts, len(functions))))]
+    load = [0] * len(groups)
+    for i in sorted(range(len(functions)), key=lambda i: -size[i]):
+        g = load.index(min(load))
+        groups[g].append(i)
+        load[g] += size[i] + 1
+    return [sorted(g) for g in groups if g]
 
 
 def compile_functions(
@@ -66,9 +84,9 @@ def compile_functions(
 ) -> tuple[list[ca.Function], bool]:
     """The functions compiled to C (cached), or the originals when no compiler exists.
 
-    Each function gets its own library, and the missing ones are compiled in parallel
-    (one compiler process per function), so a cold start costs the longest compile, not
-    their sum.
+    The functions are shared out among one library per core (module notes), and the
+    missing libraries are compiled in parallel, so a cold start costs the longest
+    compile, not their sum.
 
     Parameters
     ----------
@@ -91,11 +109,13 @@ def compile_functions(
     cc = compiler()
     if cc is None:
         return list(functions), False
+    groups = _partition(functions, os.cpu_count() or 1)
     libs, jobs = [], []
     with tempfile.TemporaryDirectory(dir=cache_dir()) as d:
-        for f in functions:
-            stem = f"{name}_{f.name()}"
-            src = _source(f, stem)
+        for group in groups:
+            members = [functions[i] for i in group]
+            stem = f"{name}_{'_'.join(f.name() for f in members)}"[:120]
+            src = _source(members, stem)
             key = hashlib.sha256(
                 "\n".join([src, cc, *FLAGS, ca.__version__]).encode()
             ).hexdigest()[:24]
@@ -113,4 +133,8 @@ def compile_functions(
             if proc.returncode != 0:
                 raise RuntimeError(f"the C compiler failed on {out.stem}.c: {err[-2000:]}")
             os.replace(out, lib)
-    return [ca.external(f.name(), str(lib)) for f, lib in zip(functions, libs, strict=True)], True
+    loaded: list[ca.Function | None] = [None] * len(functions)
+    for group, lib in zip(groups, libs, strict=True):
+        for i in group:
+            loaded[i] = ca.external(functions[i].name(), str(lib))
+    return loaded, True

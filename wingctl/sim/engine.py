@@ -8,12 +8,17 @@ of input samples:
   default) the input is the exact piecewise-linear interpolant of its G + 1
   samples; the integrator's time is tau = (t - t_group) / h, one unit per
   sample, so the state is returned exactly at every sample time.
+- Where every input is affine over 256 intervals (a constant, a ramp: see
+  :mod:`.samples`), those 256 form one *affine* group, whose right-hand side needs
+  only the group's end samples.  A group is a solver restart, and the solver's
+  floor is about two steps per group: on the paper's 60 s of steps this cuts the
+  steps from 962 to 528 and the time by a third (benchmarks/run.py).
 - Groups end where an input *jumps*: a sample whose second difference exceeds
   1e-3 of the input's range (e-skin noise samples, step edges), a change of a
   validity mask (a dropout starts or ends), or a change of the sample spacing.
   Around a jump the run is integrated one interval per group, so every step ends
   on the jump sample and no step straddles it: the solver restarts there and
-  the jump costs no accuracy.
+  the jump costs no accuracy.  The masks are therefore constant within a group.
 - The integrator is CasADi's ``rosenbrock`` (an 8-stage, stiffly accurate,
   L-stable Rosenbrock-Wanner method of order 5 with an embedded order-4 error
   estimate; a one-step method restarts at a jump for free).  Chosen by
@@ -29,12 +34,17 @@ of input samples:
 States are integrated scaled by their typical magnitudes (the blocks'
 declarations), with ``abstol = reltol = rtol`` on the scaled states, i.e.
 ``atol_i = rtol * scale_i`` on the physical ones.
+
+A failed integration (no step meets the tolerance within :data:`MAX_STEPS` steps
+of one sample interval, or a derivative is not finite) is a
+:class:`~wingctl.errors.SimulationError` naming the time span of the failed call.
+The compiled functions report it by their return code only, which is read after
+every call.
 """
 
 from __future__ import annotations
 
 import math
-import threading
 from dataclasses import dataclass
 
 import casadi as ca
@@ -42,17 +52,33 @@ import numpy as np
 
 from ..errors import SimulationError
 from ..system.compose import LoopModel
+from .batch_call import BatchCall
 from .compiler import compile_functions
-from .samples import JUMP_TOL, interval_masks, jump_samples, masks_of, sample_groups
+from .samples import (
+    JUMP_TOL,
+    affine_kinks,
+    interval_masks,
+    jump_samples,
+    masks_of,
+    sample_groups,
+)
 
 __all__ = ["JUMP_TOL", "Simulator", "Trajectory", "jump_samples", "masks_of"]
 
-#: Groups integrated by one call of a compiled batch function (per shape).
-_BATCH = {1: 64}
+#: Groups integrated by one call of a compiled batch function (per shape: size, affine).
+_BATCH = {(1, False): 64, (256, True): 2}
 _BATCH_DEFAULT = 16
+
+#: Sizes of the affine groups (module notes), in intervals.
+_AFFINE = (256,)
 
 #: Samples per call of the compiled output and signal functions.
 _EVAL_BATCH = 256
+
+#: Steps allowed within one sample interval before the integration counts as failed: a
+#: healthy run takes a few (the solver steps over many samples at once), a run stuck at
+#: a discontinuity or a blow-up would take the solver's default 10,000, about 0.1 s each.
+MAX_STEPS = 1000
 
 #: A state beyond this many times its typical size means the run diverged.
 DIVERGENCE_BOUND = 1e9
@@ -70,7 +96,8 @@ class Trajectory:
     valid : ndarray (noutputs, N+1)
         1 where the output is defined, 0 where a dropped sample makes it missing.
     stats : dict
-        ``groups`` integrated, batch ``calls``, ``compiled``.
+        ``groups`` integrated (``affine_groups`` of them affine), batch ``calls``,
+        ``compiled``.
     """
 
     states: np.ndarray
@@ -79,53 +106,9 @@ class Trajectory:
     stats: dict
 
 
-class _Shape:
-    """One group shape's compiled batch function, called through CasADi's buffer interface
-    (preallocated numpy arrays; a plain call converts every result to Python lists, which
-    cost more than the integration itself)."""
-
-    def __init__(self, G: int, batch: ca.Function, size: int, n_ctrl: int, n: int, ny: int):
-        self.G, self.batch, self.size, self.n_ctrl = G, batch, size, n_ctrl
-        self.z = np.zeros(n)
-        self.C = np.zeros(n_ctrl * size)  # column-major: one column per group
-        # mapaccum maps every non-accumulated input: one parameter column per group
-        self.pp = np.zeros(batch.size1_in(2) * size)
-        self._pp_key: bytes | None = None
-        self.zend = np.zeros(n * size)
-        self.X = np.zeros(n * G * size)
-        self.Y = np.zeros(ny * G * size)
-        self.V = np.zeros(ny * G * size)
-        self._lock = threading.Lock()
-        self._buf, self._eval = batch.buffer()
-        for i, a in enumerate((self.z, self.C, self.pp)):
-            self._buf.set_arg(i, memoryview(a))
-        for i, a in enumerate((self.zend, self.X, self.Y, self.V)):
-            self._buf.set_res(i, memoryview(a))
-
-    def __call__(self, z, C, pp):
-        """(zend (n, size), X (n, G size), Y, V (ny, G size)) for controls C (n_ctrl, size).
-
-        The results are views of the shape's buffers, valid until the next call; calls from
-        several threads are serialised (the buffers are shared).
-        """
-        with self._lock:
-            return self._call(z, C, pp)
-
-    def _call(self, z, C, pp):
-        self.z[:] = z
-        self.C[:] = C.ravel(order="F")
-        key = pp.tobytes()
-        if key != self._pp_key:
-            self.pp[:] = np.tile(pp, self.size)
-            self._pp_key = key
-        self._eval()
-        n, ny = self.z.size, self.Y.size // (self.G * self.size)
-        return (
-            self.zend.reshape((n, self.size), order="F").copy(),
-            self.X.reshape((n, self.G * self.size), order="F").copy(),
-            self.Y.reshape((ny, self.G * self.size), order="F").copy(),
-            self.V.reshape((ny, self.G * self.size), order="F").copy(),
-        )
+def _head(v, k: int):
+    """The first k entries of a column (CasADi slices a 1 x 1 column to 1 x 0 for k = 0)."""
+    return v[:k] if k else type(v)(0, 1)
 
 
 class Simulator:
@@ -174,7 +157,8 @@ class Simulator:
         self.nu = int(model.u.numel())
         self.nm = int(model.m.numel())
         shapes = sorted({1, max(1, group // 4), group})
-        fns = [self._batch_function(G) for G in shapes]
+        keys = [(G, False) for G in shapes] + [(G, True) for G in _AFFINE if G > group]
+        fns = [self._batch_function(G, affine) for G, affine in keys]
         fns.append(model.function("signals").map("signals_batch", "serial", _EVAL_BATCH, [3], []))
         if compile and solver == "rosenbrock":
             loaded, self.compiled = compile_functions(fns, "wingctl_loop")
@@ -182,18 +166,20 @@ class Simulator:
             loaded, self.compiled = fns, False
         ny = int(model.y.numel())
         self._shapes = {
-            G: _Shape(G, f, _BATCH.get(G, _BATCH_DEFAULT), self._n_ctrl(G), self.n, ny)
-            for G, f in zip(shapes, loaded[: len(shapes)], strict=True)
+            key: BatchCall(
+                key[0], f, _BATCH.get(key, _BATCH_DEFAULT), self._n_ctrl(key[0]), self.n, ny
+            )
+            for key, f in zip(keys, loaded[: len(keys)], strict=True)
         }
-        self._signals = loaded[len(shapes)]
+        self._signals = loaded[len(keys)]
         self.group = group
 
     # -- construction ----------------------------------------------------------------
     def _n_ctrl(self, G: int) -> int:
-        # t_group, h, the G + 1 input samples, G interval masks, G sample masks
-        return 2 + self.nu * (G + 1) + 2 * self.nm * G
+        # t_group, h, the G + 1 input samples, the group's interval mask, G sample masks
+        return 2 + self.nu * (G + 1) + self.nm * (G + 1)
 
-    def _batch_function(self, G: int) -> ca.Function:
+    def _batch_function(self, G: int, affine: bool = False) -> ca.Function:
         lm = self.model
         n, nu, nm = self.n, self.nu, self.nm
         npar = int(lm.p.numel())
@@ -203,19 +189,17 @@ class Simulator:
         pp = ca.SX.sym("pp", npar + n)
         h = c[1]
         U = ca.reshape(c[2 : 2 + nu * (G + 1)], nu, G + 1)
-        M = ca.reshape(c[2 + nu * (G + 1) : 2 + nu * (G + 1) + nm * G], nm, G)
-        if G == 1:
-            u = U[:, 0] + tau * (U[:, 1] - U[:, 0])
-            m = M[:, 0]
+        # the masks are constant within a group (a change of mask ends a group)
+        m = c[2 + nu * (G + 1) : 2 + nu * (G + 1) + nm]
+        if G == 1 or affine:
+            u = U[:, 0] + (tau / G) * (U[:, G] - U[:, 0])
         else:
             j = ca.fmin(ca.fmax(ca.floor(tau), 0), G - 1)
             fr = tau - j
-            u, m = ca.SX.zeros(nu), ca.SX.zeros(nm)
+            u = ca.SX.zeros(nu)
             for k in range(G):
-                sel = j == k
-                u = u + sel * (U[:, k] + fr * (U[:, k + 1] - U[:, k]))
-                m = m + sel * M[:, k]
-        sig, p = pp[npar:], pp[:npar]
+                u = u + (j == k) * (U[:, k] + fr * (U[:, k + 1] - U[:, k]))
+        sig, p = pp[npar:], _head(pp, npar)
         f = ca.substitute(lm.dx, ca.vertcat(lm.x, lm.u, lm.m, lm.p), ca.vertcat(sig * z, u, m, p))
         dae = {"x": z, "t": tau, "p": ca.vertcat(c, pp), "ode": h * f / sig}
         opts = {"reltol": self.rtol, "abstol": self.rtol}
@@ -225,25 +209,34 @@ class Simulator:
             # grow back (3x slower); the whole group as a first step passes the error test
             # with a larger real error (measured on the paper's gusts, benchmarks/run.py)
             opts["step0"] = min(float(G), 4.0)
+            opts["max_num_steps"] = MAX_STEPS
         if self.solver == "cvodes":
             opts["max_num_steps"] = 100000
-        integ = ca.integrator(f"integ{G}", self.solver, dae, 0.0, list(range(1, G + 1)), opts)
+        kind = "a" if affine else ""
+        integ = ca.integrator(
+            f"integ{kind}{G}", self.solver, dae, 0.0, list(range(1, G + 1)), opts
+        )
         x0 = ca.MX.sym("x0", n)
         cm = ca.MX.sym("c", self._n_ctrl(G))
         pm = ca.MX.sym("pp", npar + n)
         X = integ(x0=x0, p=ca.vertcat(cm, pm))["xf"]
-        # a padding group (h = 0) is skipped: the state stays, at no integration cost
-        X = ca.if_else(cm[1] > 0, X, ca.repmat(x0, 1, G), True)
         # the loop's outputs at the group's G sample times, from the physical states, the
         # input samples and the sample masks
         ny = int(lm.y.numel())
-        off = 2 + nu * (G + 1) + nm * G
+        off = 2 + nu * (G + 1) + nm
         Us = ca.reshape(cm[2 + nu : 2 + nu * (G + 1)], nu, G)
         Ms = ca.reshape(cm[off:], nm, G)
         g = lm.function("g").map(G)
-        Y, V = g(X * ca.repmat(pm[npar:], 1, G), Us, Ms, pm[:npar])
-        step = ca.Function(f"group{G}", [x0, cm, pm], [X[:, -1], X, ca.reshape(Y, ny, G), V])
-        return step.mapaccum(f"batch{G}", _BATCH.get(G, _BATCH_DEFAULT))
+        Y, V = g(X * ca.repmat(pm[npar:], 1, G), Us, Ms, _head(pm, npar))
+        args = [x0, cm, pm]
+        run = ca.Function("run", args, [X[:, -1], X, ca.reshape(Y, ny, G), V])
+        # a padding group (h = 0) is skipped: the state stays, at no integration cost
+        zero = ca.MX.zeros(ny, G)
+        stay = ca.Function("stay", args, [x0, ca.repmat(x0, 1, G), zero, zero])
+        step = ca.Function(
+            f"group{kind}{G}", args, ca.Function.if_else("pad", run, stay)(cm[1] > 0, *args)
+        )
+        return step.mapaccum(f"batch{kind}{G}", _BATCH.get((G, affine), _BATCH_DEFAULT))
 
     # -- running ---------------------------------------------------------------------
     def integrate(
@@ -302,23 +295,28 @@ class Simulator:
         X[:, 0] = x0
         y0, v0 = lm.function("g")(x0, U[:, 0], M[:, 0], p)
         Y[:, 0], V[:, 0] = np.asarray(y0).ravel(), np.asarray(v0).ravel()
-        groups = sample_groups(jump_samples(t, U, Mi), tuple(self._shapes))
+        pw = tuple(G for G, affine in self._shapes if not affine)
+        af = tuple(G for G, affine in self._shapes if affine)
+        groups = sample_groups(jump_samples(t, U, Mi), pw, affine_kinks(U), af)
         z = np.asarray(x0, dtype=float) / sig
         calls = 0
         i = 0
         while i < len(groups):
-            G = groups[i][1]
-            shape = self._shapes[G]
+            key = groups[i][1:]
+            G = key[0]
+            shape = self._shapes[key]
             batch = []
-            while i < len(groups) and groups[i][1] == G and len(batch) < shape.size:
+            while i < len(groups) and groups[i][1:] == key and len(batch) < shape.size:
                 batch.append(groups[i][0])
                 i += 1
             C = self._controls(t, U, Mi, M, batch, shape)
             try:
                 zend, Xs, Ys, Vs = shape(z, C, pp)
             except RuntimeError as exc:
+                end = float(t[min(batch[-1] + G, N)])
                 raise SimulationError(
-                    f"the {self.solver} integrator failed ({str(exc).splitlines()[-1][:200]})",
+                    f"the {self.solver} integrator failed between t = {t[batch[0]]:.6g} and "
+                    f"{end:.6g} s ({str(exc).splitlines()[-1][:200]})",
                     float(t[batch[0]]),
                     name,
                 ) from None
@@ -341,7 +339,12 @@ class Simulator:
             Y[:, a:b] = Ys[:, :n]
             V[:, a:b] = Vs[:, :n]
             z = zend[:, len(batch) - 1].copy()
-        stats = {"groups": len(groups), "calls": calls, "compiled": self.compiled}
+        stats = {
+            "groups": len(groups),
+            "affine_groups": sum(g[2] for g in groups),
+            "calls": calls,
+            "compiled": self.compiled,
+        }
         return Trajectory(X, Y, V, stats)
 
     def signals(self, X, U, M, p) -> np.ndarray:
@@ -356,7 +359,7 @@ class Simulator:
             out[:, a:b] = np.asarray(self._signals(*args, p))[:, : b - a]
         return out
 
-    def _controls(self, t, U, Mi, M, batch, shape: _Shape) -> np.ndarray:
+    def _controls(self, t, U, Mi, M, batch, shape: BatchCall) -> np.ndarray:
         G, nu, nm = shape.G, self.nu, self.nm
         C = np.zeros((shape.n_ctrl, shape.size))
         ks = np.asarray(batch)
@@ -368,8 +371,8 @@ class Simulator:
         if nm:
             off = 2 + nu * (G + 1)
             idm = ks[:, None] + np.arange(G)[None, :]
-            C[off : off + nm * G, : ks.size] = Mi[:, idm].transpose(1, 2, 0).reshape(ks.size, -1).T
-            C[off + nm * G :, : ks.size] = M[:, idm + 1].transpose(1, 2, 0).reshape(ks.size, -1).T
+            C[off : off + nm, : ks.size] = Mi[:, ks]
+            C[off + nm :, : ks.size] = M[:, idm + 1].transpose(1, 2, 0).reshape(ks.size, -1).T
         if ks.size < shape.size:  # padding: zero-length groups, skipped by the batch
             C[2 + nu * (G + 1) :, ks.size :] = 1.0
         return C

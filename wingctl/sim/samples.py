@@ -4,8 +4,14 @@ A loop input declared ``may_drop`` is NaN where a sample is missing; the
 compiled model never sees a NaN, only the value 0 and a mask (see
 :mod:`wingctl.blocks.base`).  A *jump* is a sample where an input's slope
 changes by more than :data:`JUMP_TOL` of its range (a noise sample, a dropout's
-edge): the solver restarts there, and the samples between two jumps form one
-group integrated by one call (:mod:`wingctl.sim.engine`).
+edge): the solver restarts there, and the samples between two jumps are cut into
+groups, each integrated by one call (:mod:`wingctl.sim.engine`).
+
+Within a run between jumps, a stretch where every input is affine (its second
+difference below :data:`AFFINE_TOL` of its scale at every interior sample: a
+constant, a ramp) can be integrated as one *affine* group of many samples, whose
+right-hand side needs only the group's end samples; the rest is cut into
+piecewise-linear groups of 16, 4 and 1 intervals.
 """
 
 from __future__ import annotations
@@ -14,11 +20,26 @@ import numpy as np
 
 from ..system.compose import LoopModel
 
-__all__ = ["JUMP_TOL", "interval_masks", "jump_samples", "masks_of", "sample_groups"]
+__all__ = [
+    "AFFINE_TOL",
+    "JUMP_TOL",
+    "affine_kinks",
+    "interval_masks",
+    "jump_samples",
+    "masks_of",
+    "sample_groups",
+]
 
 #: A sample is a jump when some input's second difference there exceeds this fraction
 #: of the input's range over the run (module notes).
 JUMP_TOL = 1e-3
+
+#: An input is affine through a sample when its second difference there is below this
+#: fraction of its scale (the largest of its range and magnitude): rounding in a ramp
+#: is ~1e-16.  Over an affine group of 256 intervals the straight line between the
+#: group's ends then departs from the samples' interpolant by at most 256^2 / 8 times
+#: this, 8e-10 of the scale, far below the integration tolerance.
+AFFINE_TOL = 1e-13
 
 
 def masks_of(lm: LoopModel, input_labels, U: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -63,18 +84,52 @@ def jump_samples(t: np.ndarray, U: np.ndarray, Mi: np.ndarray) -> np.ndarray:
     return jump
 
 
-def sample_groups(jump: np.ndarray, shapes: tuple[int, ...]) -> list[tuple[int, int]]:
-    """(first interval, shape) of each group: runs between jumps cut into the largest shapes
-    that fit (e.g. 16, then 4, then 1 intervals)."""
+def affine_kinks(U: np.ndarray) -> np.ndarray:
+    """Boolean per sample: where some input is not affine (module notes); the ends are not
+    interior samples and are False."""
+    N = U.shape[1] - 1
+    kink = np.zeros(N + 1, bool)
+    if N >= 2 and U.size:
+        scale = np.maximum(np.ptp(U, axis=1), np.max(np.abs(U), axis=1))
+        d2 = np.abs(np.diff(U, 2, axis=1))
+        kink[1:-1] = np.any(d2 > AFFINE_TOL * scale[:, None], axis=0)
+    return kink
+
+
+def sample_groups(
+    jump: np.ndarray,
+    shapes: tuple[int, ...],
+    kink: np.ndarray | None = None,
+    affine: tuple[int, ...] = (),
+) -> list[tuple[int, int, bool]]:
+    """(first interval, size, affine) of each group.
+
+    Runs between jumps are cut into groups: an affine group of the largest size in
+    ``affine`` wherever the next that many intervals have no ``kink`` inside, else
+    the largest piecewise-linear shape in ``shapes`` that fits (e.g. 16, 4, then 1).
+    """
     N = jump.size - 1
-    # runs of intervals between jumps: [start, end)
     cuts = np.r_[0, np.flatnonzero(jump[1:N]) + 1, N]
+    # kinks before each sample: a group [k, k + G] is affine if none lies in k+1..k+G-1
+    ck = np.r_[0, np.cumsum(kink)] if kink is not None and affine else None
+    pw = sorted(shapes, reverse=True)
+    af = sorted(affine, reverse=True)
     out = []
     for start, end in zip(cuts[:-1].tolist(), cuts[1:].tolist(), strict=True):
-        k, g = start, end - start
-        for shape in sorted(shapes, reverse=True):
-            m = g // shape
-            out += [(k + i * shape, shape) for i in range(m)]
-            k += m * shape
-            g -= m * shape
+        k = start
+        while k < end:
+            size = (
+                next(
+                    (G for G in af if k + G <= end and ck[k + G] - ck[k + 1] == 0),
+                    None,
+                )
+                if ck is not None
+                else None
+            )
+            if size is not None:
+                out.append((k, size, True))
+            else:
+                size = next(G for G in pw if k + G <= end)
+                out.append((k, size, False))
+            k += size
     return out

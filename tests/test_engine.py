@@ -1,0 +1,128 @@
+"""The compiled path's grouping of samples, its failure report and its exactness."""
+
+import warnings
+
+import control as ct
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import wingctl
+from wingctl.blocks import Block, Signal, define
+from wingctl.disturbances import gusts
+from wingctl.errors import SimulationError
+from wingctl.observers.covariance import smallest_eigenvalue
+from wingctl.params import STEP_TEST
+from wingctl.sim.samples import AFFINE_TOL, affine_kinks, sample_groups
+
+
+def _tile(groups, N):
+    """The groups cover [0, N) once, in order."""
+    k = 0
+    for start, size, _ in groups:
+        assert start == k
+        k += size
+    assert k == N
+
+
+def test_constant_stretches_become_affine_groups_and_curves_piecewise_ones():
+    N = 1000
+    t = np.arange(N + 1) * 0.01
+    u = np.where(t < 4.0, 0.0, np.sin(t))  # constant, then curved from sample 400
+    U = u[None, :]
+    jump = np.zeros(N + 1, bool)
+    groups = sample_groups(jump, (1, 4, 16), affine_kinks(U), (256,))
+    _tile(groups, N)
+    for start, size, affine in groups:
+        inner = affine_kinks(U)[start + 1 : start + size]
+        if affine:
+            assert size == 256 and not inner.any()  # no slope change inside
+        else:
+            assert size in (1, 4, 16)
+    assert [g[:2] for g in groups if g[2]] == [(0, 256)]  # 256..400 does not hold another
+
+
+def test_groups_end_at_jumps_whatever_the_input():
+    N = 700
+    jump = np.zeros(N + 1, bool)
+    jump[[300, 301, 650]] = True
+    groups = sample_groups(jump, (1, 4, 16), np.zeros(N + 1, bool), (256,))
+    _tile(groups, N)
+    edges = {s for s, _, _ in groups} | {N}
+    assert {300, 301, 650} <= edges  # the solver restarts at every jump
+
+
+def test_a_rounded_ramp_is_affine_and_a_bent_one_is_not():
+    ramp = np.linspace(0.2, -0.7, 801)[None, :]
+    assert not affine_kinks(ramp).any()
+    k = np.arange(801.0)
+    scale = 0.9  # the ramp's range, larger than its magnitude
+    # a parabola's second difference is twice its coefficient, at every sample
+    assert affine_kinks(ramp + 0.05 * AFFINE_TOL * scale * k**2)[1:-1].sum() == 0
+    assert affine_kinks(ramp + 5.0 * AFFINE_TOL * scale * k**2)[1:-1].all()
+
+
+def test_affine_groups_agree_with_python_controls_own_integration(params):
+    """A run of constant stretches and one-sample ramps (the paper's steps) on affine
+    groups against python-control's LSODA at tight tolerances: the affine input is the
+    samples' interpolant, so they differ by the solvers' tolerances only."""
+    t = np.linspace(0.0, 12.0, 1201)
+    alpha = gusts.schedule(t, STEP_TEST.alpha_schedule)
+    loop = wingctl.closed_loop(params)
+    u = {"F_ref": params.F_ref, "alpha": alpha}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", wingctl.SaturationWarning)
+        fast = wingctl.simulate(loop, t, u, "trim")
+    assert fast.stats["affine_groups"] >= 3
+    x0 = fast.states[:, 0]
+    U = np.array([np.broadcast_to(u.get(k, 0.0), t.shape) for k in loop.input_labels])
+    ref = ct.input_output_response(
+        loop, t, U, x0, solve_ivp_method="LSODA", solve_ivp_kwargs={"rtol": 1e-10, "atol": 1e-12}
+    )
+    iF = loop.output_labels.index("F_l")
+    # rtol 1e-6 on states of size ~1 and a lift of 0.2 N: 1e-6 N is the tolerance's scale
+    assert np.max(np.abs(fast.outputs[iF] - ref.outputs[iF])) < 1e-6
+
+
+def _blow_up() -> Block:
+    """x' = x^2: from x(0) = 1 it reaches infinity at t = 1 s."""
+    return Block(
+        define(
+            "blowup",
+            inputs=[Signal("w", "1", "unused input")],
+            outputs=[Signal("y", "1", "the state")],
+            states=[Signal("x", "1", "state")],
+            params={},
+            equations=lambda v: ({"x": v.x.x**2 + 0.0 * v.u.w}, {"y": v.x.x}),
+            rest=lambda inputs, outputs: [0.0],
+        )
+    )
+
+
+def test_a_failed_integration_is_an_error_with_its_time_span():
+    """The compiled function reports a failure only by a return code; before it was read,
+    a blow-up ran on with garbage states (and took 10,000 steps per failed interval)."""
+    blk = _blow_up()
+    t = np.linspace(0.0, 2.0, 201)
+    with pytest.raises(SimulationError, match=r"integrator failed between t = [0-9.]+ and"):
+        wingctl.simulate(blk, t, {"w": 0.0}, {"x": 1.0})
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    n=st.integers(1, 4),
+    N=st.integers(1, 400),
+    seed=st.integers(0, 2**31 - 1),
+    noise=st.sampled_from([0.0, 1e-3, 1.0]),
+    shift=st.sampled_from([0.0, 0.5]),
+)
+def test_smallest_eigenvalue_is_eigvalsh_exactly(n, N, seed, noise, shift):
+    rng = np.random.default_rng(seed)
+    A, B = rng.normal(size=(2, n, n))
+    s = np.linspace(0.0, 1.0, N)[:, None, None]
+    X = A + np.sin(7.0 * s) * B + noise * rng.normal(size=(N, n, n))
+    S = X @ np.swapaxes(X, 1, 2) - shift * np.eye(n)
+    lam = np.linalg.eigvalsh(S)[:, 0]
+    value, k = smallest_eigenvalue(S, stride=8)
+    assert value == lam.min() and k == int(np.argmin(lam))

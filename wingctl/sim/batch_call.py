@@ -1,0 +1,83 @@
+"""One compiled batch function of the simulation engine, called on preallocated buffers.
+
+:class:`BatchCall` wraps one group shape's batch function (:mod:`.engine`) and
+calls it through CasADi's buffer interface, on numpy arrays allocated once: a
+plain call converts every result to Python lists, which costs more than the
+integration itself.  A failed integration, which the compiled function reports
+only by its return code, is raised as ``RuntimeError``.
+"""
+
+from __future__ import annotations
+
+import threading
+
+import casadi as ca
+import numpy as np
+
+__all__ = ["BatchCall"]
+
+
+class BatchCall:
+    """One group shape's compiled batch function on preallocated buffers (module notes).
+
+    Parameters
+    ----------
+    G : int
+        Intervals per group.
+    batch : casadi.Function
+        The batch function: (z, controls, parameters) -> (z_end, X, Y, V).
+    size : int
+        Groups per call.
+    n_ctrl, n, ny : int
+        Controls per group, states, outputs.
+    """
+
+    def __init__(self, G: int, batch: ca.Function, size: int, n_ctrl: int, n: int, ny: int):
+        self.G, self.batch, self.size, self.n_ctrl = G, batch, size, n_ctrl
+        self.z = np.zeros(n)
+        self.C = np.zeros(n_ctrl * size)  # column-major: one column per group
+        # mapaccum maps every non-accumulated input: one parameter column per group
+        self.pp = np.zeros(batch.size1_in(2) * size)
+        self._pp_key: bytes | None = None
+        self.zend = np.zeros(n * size)
+        self.X = np.zeros(n * G * size)
+        self.Y = np.zeros(ny * G * size)
+        self.V = np.zeros(ny * G * size)
+        self._lock = threading.Lock()
+        self._buf, self._eval = batch.buffer()
+        for i, a in enumerate((self.z, self.C, self.pp)):
+            self._buf.set_arg(i, memoryview(a))
+        for i, a in enumerate((self.zend, self.X, self.Y, self.V)):
+            self._buf.set_res(i, memoryview(a))
+
+    def __call__(self, z, C, pp):
+        """(zend (n, size), X (n, G size), Y, V (ny, G size)) for controls C (n_ctrl, size).
+
+        The results are views of the shape's buffers, valid until the next call; calls from
+        several threads are serialised (the buffers are shared).
+        """
+        with self._lock:
+            return self._call(z, C, pp)
+
+    def _call(self, z, C, pp):
+        self.z[:] = z
+        self.C[:] = C.ravel(order="F")
+        key = pp.tobytes()
+        if key != self._pp_key:
+            self.pp[:] = np.tile(pp, self.size)
+            self._pp_key = key
+        self._eval()
+        if self._buf.ret() != 0:
+            # the compiled function reports a failed integration only by its return code
+            raise RuntimeError(
+                "no step size met the tolerance within the step limit of a sample interval "
+                "(a blow-up, or a discontinuity the solver cannot pass), or a derivative was "
+                "not finite"
+            )
+        n, ny = self.z.size, self.Y.size // (self.G * self.size)
+        return (
+            self.zend.reshape((n, self.size), order="F").copy(),
+            self.X.reshape((n, self.G * self.size), order="F").copy(),
+            self.Y.reshape((ny, self.G * self.size), order="F").copy(),
+            self.V.reshape((ny, self.G * self.size), order="F").copy(),
+        )

@@ -66,17 +66,11 @@ def _source(functions: Sequence[ca.Function], name: str) -> str:
         return (Path(d) / f"{name}.c").read_text()
 
 
-def _partition(functions: Sequence[ca.Function], parts: int) -> list[list[int]]:
-    """Indices of the functions in ``parts`` groups of about equal compile work (by the
-    length of each one's own C source, largest first)."""
-    size = [len(_source([f], f.name())) for f in functions]
-    groups: list[list[int]] = [[] for _ in range(max(1, min(parts, len(functions))))]
-    load = [0] * len(groups)
-    for i in sorted(range(len(functions)), key=lambda i: -size[i]):
-        g = load.index(min(load))
-        groups[g].append(i)
-        load[g] += size[i] + 1
-    return [sorted(g) for g in groups if g]
+def _partition(n: int, parts: int) -> list[list[int]]:
+    """Indices 0..n-1 dealt round-robin into at most ``parts`` groups (the engine lists its
+    integrators, alike in size, before the small output function)."""
+    k = max(1, min(parts, n))
+    return [list(range(i, n, k)) for i in range(k)]
 
 
 def compile_functions(
@@ -109,7 +103,7 @@ def compile_functions(
     cc = compiler()
     if cc is None:
         return list(functions), False
-    groups = _partition(functions, os.cpu_count() or 1)
+    groups = _partition(len(functions), os.cpu_count() or 1)
     libs, jobs = [], []
     with tempfile.TemporaryDirectory(dir=cache_dir()) as d:
         for group in groups:

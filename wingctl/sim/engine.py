@@ -44,8 +44,10 @@ every call.
 
 from __future__ import annotations
 
+import hashlib
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 
 import casadi as ca
 import numpy as np
@@ -54,6 +56,7 @@ from ..errors import SimulationError
 from ..system.compose import LoopModel
 from .batch_call import BatchCall
 from .compiler import compile_functions
+from .group_function import MAX_STEPS, batch_function, controls_per_group
 from .samples import (
     JUMP_TOL,
     affine_kinks,
@@ -63,7 +66,7 @@ from .samples import (
     sample_groups,
 )
 
-__all__ = ["JUMP_TOL", "Simulator", "Trajectory", "jump_samples", "masks_of"]
+__all__ = ["JUMP_TOL", "MAX_STEPS", "Simulator", "Trajectory", "jump_samples", "masks_of"]
 
 #: Groups integrated by one call of a compiled batch function (per shape: size, affine).
 _BATCH = {(1, False): 64, (256, True): 2}
@@ -74,11 +77,6 @@ _AFFINE = (256,)
 
 #: Samples per call of the compiled output and signal functions.
 _EVAL_BATCH = 256
-
-#: Steps allowed within one sample interval before the integration counts as failed: a
-#: healthy run takes a few (the solver steps over many samples at once), a run stuck at
-#: a discontinuity or a blow-up would take the solver's default 10,000, about 0.1 s each.
-MAX_STEPS = 1000
 
 #: A state beyond this many times its typical size means the run diverged.
 DIVERGENCE_BOUND = 1e9
@@ -106,9 +104,43 @@ class Trajectory:
     stats: dict
 
 
-def _head(v, k: int):
-    """The first k entries of a column (CasADi slices a 1 x 1 column to 1 x 0 for k = 0)."""
-    return v[:k] if k else type(v)(0, 1)
+class _Request:
+    """The compiled functions a Simulator asks for; two requests are equal when the loops'
+    equations (CasADi's serialisation of them) and the options are, whatever the objects."""
+
+    def __init__(self, sim: Simulator, keys: list[tuple[int, bool]], compile: bool) -> None:
+        m = sim.model
+        f = ca.Function("key", [m.x, m.u, m.m, m.p], [m.dx, m.y, m.y_valid, m.signals])
+        digest = hashlib.sha256(f.serialize().encode()).hexdigest()
+        self.key = (digest, sim.rtol, sim.solver, tuple(keys), bool(compile))
+        self.sim: Simulator | None = sim
+        self.keys, self.compile = keys, compile
+
+    def __hash__(self) -> int:
+        return hash(self.key)
+
+    def __eq__(self, other) -> bool:
+        return isinstance(other, _Request) and self.key == other.key
+
+
+@lru_cache(maxsize=32)
+def _functions(req: _Request) -> tuple[list[ca.Function], bool]:
+    """The batch functions of a request and the output function, compiled (a memo: a study
+    that builds many loops of one structure, e.g. a report's 43, generates the C once per
+    process; the disk cache already spares the compiler)."""
+    sim, req.sim = req.sim, None  # the memo keeps the key, not the first Simulator
+    fns = [
+        batch_function(
+            sim.model, G, affine, sim.rtol, sim.solver, _BATCH.get((G, affine), _BATCH_DEFAULT)
+        )
+        for G, affine in req.keys
+    ]
+    signals = sim.model.function("signals")
+    fns.append(signals.map("signals_batch", "serial", _EVAL_BATCH, [3], []))
+    if req.compile and sim.solver == "rosenbrock":
+        loaded, compiled = compile_functions(fns, "wingctl_loop")
+        return loaded, compiled
+    return fns, False
 
 
 class Simulator:
@@ -158,12 +190,7 @@ class Simulator:
         self.nm = int(model.m.numel())
         shapes = sorted({1, max(1, group // 4), group})
         keys = [(G, False) for G in shapes] + [(G, True) for G in _AFFINE if G > group]
-        fns = [self._batch_function(G, affine) for G, affine in keys]
-        fns.append(model.function("signals").map("signals_batch", "serial", _EVAL_BATCH, [3], []))
-        if compile and solver == "rosenbrock":
-            loaded, self.compiled = compile_functions(fns, "wingctl_loop")
-        else:
-            loaded, self.compiled = fns, False
+        loaded, self.compiled = _functions(_Request(self, keys, compile))
         ny = int(model.y.numel())
         self._shapes = {
             key: BatchCall(
@@ -176,67 +203,7 @@ class Simulator:
 
     # -- construction ----------------------------------------------------------------
     def _n_ctrl(self, G: int) -> int:
-        # t_group, h, the G + 1 input samples, the group's interval mask, G sample masks
-        return 2 + self.nu * (G + 1) + self.nm * (G + 1)
-
-    def _batch_function(self, G: int, affine: bool = False) -> ca.Function:
-        lm = self.model
-        n, nu, nm = self.n, self.nu, self.nm
-        npar = int(lm.p.numel())
-        tau = ca.SX.sym("tau")
-        z = ca.SX.sym("z", n)
-        c = ca.SX.sym("c", self._n_ctrl(G))
-        pp = ca.SX.sym("pp", npar + n)
-        h = c[1]
-        U = ca.reshape(c[2 : 2 + nu * (G + 1)], nu, G + 1)
-        # the masks are constant within a group (a change of mask ends a group)
-        m = c[2 + nu * (G + 1) : 2 + nu * (G + 1) + nm]
-        if G == 1 or affine:
-            u = U[:, 0] + (tau / G) * (U[:, G] - U[:, 0])
-        else:
-            j = ca.fmin(ca.fmax(ca.floor(tau), 0), G - 1)
-            fr = tau - j
-            u = ca.SX.zeros(nu)
-            for k in range(G):
-                u = u + (j == k) * (U[:, k] + fr * (U[:, k + 1] - U[:, k]))
-        sig, p = pp[npar:], _head(pp, npar)
-        f = ca.substitute(lm.dx, ca.vertcat(lm.x, lm.u, lm.m, lm.p), ca.vertcat(sig * z, u, m, p))
-        dae = {"x": z, "t": tau, "p": ca.vertcat(c, pp), "ode": h * f / sig}
-        opts = {"reltol": self.rtol, "abstol": self.rtol}
-        if self.solver == "rosenbrock":
-            # the first step of a group spans four samples: CasADi's default guess starts at
-            # 1e-6 samples when the state is at rest and needs about ten steps per group to
-            # grow back (3x slower); the whole group as a first step passes the error test
-            # with a larger real error (measured on the paper's gusts, benchmarks/run.py)
-            opts["step0"] = min(float(G), 4.0)
-            opts["max_num_steps"] = MAX_STEPS
-        if self.solver == "cvodes":
-            opts["max_num_steps"] = 100000
-        kind = "a" if affine else ""
-        integ = ca.integrator(
-            f"integ{kind}{G}", self.solver, dae, 0.0, list(range(1, G + 1)), opts
-        )
-        x0 = ca.MX.sym("x0", n)
-        cm = ca.MX.sym("c", self._n_ctrl(G))
-        pm = ca.MX.sym("pp", npar + n)
-        X = integ(x0=x0, p=ca.vertcat(cm, pm))["xf"]
-        # the loop's outputs at the group's G sample times, from the physical states, the
-        # input samples and the sample masks
-        ny = int(lm.y.numel())
-        off = 2 + nu * (G + 1) + nm
-        Us = ca.reshape(cm[2 + nu : 2 + nu * (G + 1)], nu, G)
-        Ms = ca.reshape(cm[off:], nm, G)
-        g = lm.function("g").map(G)
-        Y, V = g(X * ca.repmat(pm[npar:], 1, G), Us, Ms, _head(pm, npar))
-        args = [x0, cm, pm]
-        run = ca.Function("run", args, [X[:, -1], X, ca.reshape(Y, ny, G), V])
-        # a padding group (h = 0) is skipped: the state stays, at no integration cost
-        zero = ca.MX.zeros(ny, G)
-        stay = ca.Function("stay", args, [x0, ca.repmat(x0, 1, G), zero, zero])
-        step = ca.Function(
-            f"group{kind}{G}", args, ca.Function.if_else("pad", run, stay)(cm[1] > 0, *args)
-        )
-        return step.mapaccum(f"batch{kind}{G}", _BATCH.get((G, affine), _BATCH_DEFAULT))
+        return controls_per_group(self.model, G)
 
     # -- running ---------------------------------------------------------------------
     def integrate(

@@ -173,22 +173,31 @@ def response(A, B, C, D, w) -> np.ndarray:
     """``C (j w I - A)^-1 B + D`` at each w (rad/s), complex; a linear solve per point.
 
     A solve rather than a modal sum, so defective or nearly repeated poles are
-    harmless; ``inf`` where ``jw`` is a pole.
+    harmless; ``inf`` where ``jw`` is a pole.  The points are solved as one stack
+    (one LAPACK call); where a point is singular the stack falls back to point by
+    point.
     """
     w = np.atleast_1d(np.asarray(w, dtype=float))
     n = A.shape[0]
     d = complex(D[0, 0])
     if n == 0:
         return np.full(w.shape, d)
-    out = np.empty(w.shape, dtype=complex)
     eye = np.eye(n)
-    for i, wi in enumerate(w):
+    flat = w.ravel()
+    try:
+        M = 1j * flat[:, None, None] * eye - A
+        x = np.linalg.solve(M, np.broadcast_to(B[:, :1], (flat.size, n, 1)))[..., 0]
+        return (x @ C[0] + d).reshape(w.shape)
+    except np.linalg.LinAlgError:
+        pass
+    out = np.empty(flat.shape, dtype=complex)
+    for i, wi in enumerate(flat):
         try:
             x = np.linalg.solve(1j * wi * eye - A, B[:, 0])
             out[i] = C[0] @ x + d
         except np.linalg.LinAlgError:
             out[i] = complex(math.inf)
-    return out
+    return out.reshape(w.shape)
 
 
 def mirror_product(A, B, C, D) -> Matrices:
@@ -249,15 +258,19 @@ def _polish(f, w0: float, span: float = 1e-3) -> float | None:
     return brentq(f, a, b, xtol=1e-14 * w0, rtol=1e-15, maxiter=200)
 
 
-def axis_roots(f, grid: np.ndarray, candidates: np.ndarray, tol: float) -> list[float]:
+def axis_roots(
+    f, grid: np.ndarray, candidates: np.ndarray, tol: float, values: np.ndarray | None = None
+) -> list[float]:
     """Roots of a real function of frequency w > 0 (rad/s), sorted and merged.
 
     The sign changes of ``f`` on ``grid`` and the algebraic ``candidates``
     (e.g. :func:`axis_zeros`), each polished by Brent's method; a candidate
     without a sign change nearby is kept when ``|f| <= tol`` there (a double
-    root, a tangency).  Every root returned has ``|f| <= tol``.
+    root, a tangency).  Every root returned has ``|f| <= tol``.  ``values``, when
+    given, are ``f`` on the grid computed at once (a frequency response of the
+    whole grid is one stacked solve).
     """
-    v = np.array([f(w) for w in grid])
+    v = np.array([f(w) for w in grid]) if values is None else np.asarray(values, dtype=float)
     ok = np.isfinite(v)
     out = []
     for i in np.flatnonzero(ok[:-1] & ok[1:] & (v[:-1] * v[1:] < 0)):

@@ -41,6 +41,7 @@ values on the unit circle, frequencies warped and mapped back).
 
 from __future__ import annotations
 
+import cmath
 import itertools
 import math
 from dataclasses import dataclass
@@ -259,6 +260,17 @@ def _whole_samples(mats, dt: float, tau: float) -> int:
     return m0
 
 
+def _im(v: complex) -> float:
+    """Im L / |L|, NaN where L is 0 or not finite (the phase-crossover function)."""
+    return v.imag / abs(v) if cmath.isfinite(v) and v != 0 else math.nan
+
+
+def _lg(v: complex) -> float:
+    """log |L|, NaN where |L| is 0 or infinite (the gain-crossover function)."""
+    a = abs(v)
+    return math.log(a) if 0 < a < math.inf else math.nan
+
+
 def break_margins(L, at: str, *, omega=None) -> BreakMargins:
     """Gain range, phase, delay and disk margins of a loop broken at ``at``.
 
@@ -314,10 +326,10 @@ def break_margins(L, at: str, *, omega=None) -> BreakMargins:
     zc = axis_zeros(Ah, np.vstack([Bc, Bc]), np.hstack([Cc, Cc]), np.zeros((1, 1)), rtol=1e-5)
 
     def im(w):
-        v = Lc(w)
-        return v.imag / abs(v) if np.isfinite(v) and v != 0 else math.nan
+        return _im(Lc(w))
 
-    pcs = axis_roots(im, wgrid, zc, 1e-9)
+    Lg = response(Ac, Bc, Cc, Dc, wgrid)  # the grid at once; im and lg of it, point by point
+    pcs = axis_roots(im, wgrid, zc, 1e-9, [_im(v) for v in Lg.tolist()])
     crit_w = ([0.0] if _finite_dc(Ac, Lc(0.0)) else []) + pcs
     crit_L = [Lc(w).real for w in crit_w]
     if Dc[0, 0] < 0:
@@ -332,10 +344,9 @@ def break_margins(L, at: str, *, omega=None) -> BreakMargins:
     zg = axis_zeros(A2, B2, -C2, 1.0 - D2, rtol=1e-5)
 
     def lg(w):
-        v = abs(Lc(w))
-        return math.log(v) if 0 < v < math.inf else math.nan
+        return _lg(Lc(w))
 
-    gcs = axis_roots(lg, wgrid, zg, 1e-9)
+    gcs = axis_roots(lg, wgrid, zg, 1e-9, [_lg(v) for v in Lg.tolist()])
     w_phys = [float(to_physical(w, dt)) for w in gcs]
     args = [math.atan2(Lc(w).imag, Lc(w).real) for w in gcs]
     pms = [math.degrees(math.remainder(a + math.pi, 2.0 * math.pi)) for a in args]

@@ -245,14 +245,19 @@ def test_a_users_spec_table_is_applied(example_pages, example_report):
 
 
 def test_given_data_is_validated_and_large_refits_explained(tmp_path):
+    # the model chapter alone, as collect() runs it (the whole report is built elsewhere)
+    from wingctl.report.context import ReportContext
+    from wingctl.report.sections.model import SECTION as MODEL
+
     stiff = wingctl.WingParams.from_toml(ROOT / "examples" / "stiff_tail.toml")
-    data, _ = collect(
+    ctx = ReportContext(
         stiff,
         validation_data=ROOT / "wingctl" / "data" / "table_i.csv",
         montecarlo_runs=4,
         sensitivity=_tiny_sensitivity(),
+        sections=discover(),
     )
-    v = data["model"]["validation"]
+    v = MODEL.collect(ctx)[0]["validation"]
     assert v["available"] and v["label"] == "table_i.csv"
     large = [r["name"] for r in v["fits"] if r["large"]]
     assert large == ["tau_theta", "tau_alpha"]  # -152 % and -150 %: the stiffer tail

@@ -126,3 +126,23 @@ def test_smallest_eigenvalue_is_eigvalsh_exactly(n, N, seed, noise, shift):
     lam = np.linalg.eigvalsh(S)[:, 0]
     value, k = smallest_eigenvalue(S, stride=8)
     assert value == lam.min() and k == int(np.argmin(lam))
+
+
+def test_loops_of_one_structure_share_compiled_functions_but_not_results(params):
+    """The per-process memo keys on the equations, not the parameter values (run-time)."""
+    from wingctl.sim import Simulator
+    from wingctl.system import loop_model
+
+    stiff = params.replace(E_w=1.3 * params.E_w)
+    a, b = (Simulator(loop_model(wingctl.closed_loop(p))) for p in (params, stiff))
+    assert a._signals is b._signals  # one compiled library for both
+    c = Simulator(loop_model(wingctl.observer_test_loop(params)))
+    assert c._signals is not a._signals  # another structure, other functions
+    t = np.linspace(0.0, 2.0, 201)
+    runs = [
+        wingctl.simulate(wingctl.closed_loop(p), t, {"F_ref": p.F_ref, "alpha": 0.05}, "trim")
+        for p in (params, stiff)
+    ]
+    # the loop holds the lift, so the curvature ends alike; a stiffer tail needs more pressure
+    P = [r.states[list(r.state_labels).index("actuator_P")][-1] for r in runs]
+    assert P[1] > P[0] + 1e3  # Pa

@@ -120,7 +120,11 @@ def smallest_eigenvalue(S: np.ndarray, stride: int = 32) -> tuple[float, int]:
     bound = lam_a[near] - dist
     best = float(lam_a.min())
     cand = np.flatnonzero(bound <= best)
-    lam = np.linalg.eigvalsh(S[cand])[:, 0]
+    # a matrix equal to its anchor (a run at rest) has the anchor's eigenvalues exactly
+    lam = lam_a[near[cand]].copy()
+    moved = dist[cand] > 0.0
+    if moved.any():
+        lam[moved] = np.linalg.eigvalsh(S[cand[moved]])[:, 0]
     k = int(np.argmin(lam))
     return float(lam[k]), int(cand[k])
 

@@ -9,7 +9,7 @@ import numpy as np
 
 from ..errors import SimulationError
 
-__all__ = ["Response", "check_outputs", "dropped_rows", "make_response"]
+__all__ = ["Response", "attach_findings", "check_outputs", "dropped_rows", "make_response"]
 
 
 class Response(ct.TimeResponseData):
@@ -59,8 +59,15 @@ def make_response(system, t, y, x, u, findings=(), stats=None) -> Response:
         title="Input/output response for " + system.name,
         return_x=True,
     )
-    r.findings = list(findings)
     r.stats = dict(stats or {})
+    attach_findings(r, findings)
+    return r
+
+
+def attach_findings(r: Response, findings) -> None:
+    """Set a response's findings and the summaries read from them (saturation, the
+    smallest covariance eigenvalue)."""
+    r.findings = list(findings)
     r.saturation = None
     r.min_covariance_eigenvalue = None
     for f in r.findings:
@@ -70,7 +77,6 @@ def make_response(system, t, y, x, u, findings=(), stats=None) -> Response:
             v = f.data["min_covariance_eigenvalue"][0]
             cur = r.min_covariance_eigenvalue
             r.min_covariance_eigenvalue = v if cur is None else min(cur, v)
-    return r
 
 
 def check_outputs(system, t, Y, U, lm) -> None:

@@ -9,7 +9,7 @@ import numpy as np
 from ..errors import SignalError, SimulationError
 from .checks import run_checks
 from .engine import DIVERGENCE_BOUND, masks_of
-from .response import Response, check_outputs, make_response
+from .response import Response, attach_findings, check_outputs, make_response
 
 __all__ = ["divergence_event", "simulate_scipy"]
 
@@ -88,6 +88,5 @@ def simulate_scipy(system, lm, t, U, x0, t_out, rtol, atol, method, kw) -> Respo
     resp = make_response(system, r.time, r.outputs, r.states, r.inputs)
     if lm is not None:
         Uc, M = masks_of(lm, system.input_labels, np.atleast_2d(r.inputs))
-        resp.findings = run_checks(lm, resp, np.atleast_2d(r.states), Uc, M, lm.p0)
-        return make_response(system, r.time, r.outputs, r.states, r.inputs, resp.findings)
+        attach_findings(resp, run_checks(lm, resp, np.atleast_2d(r.states), Uc, M, lm.p0))
     return resp

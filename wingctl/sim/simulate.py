@@ -23,7 +23,13 @@ from ..system.compose import LoopModel, loop_model
 from ..system.state import default_state, trim_state
 from .checks import check_inputs, run_checks
 from .engine import Simulator, interval_masks, masks_of
-from .response import Response, check_outputs, dropped_rows, make_response
+from .response import (
+    Response,
+    attach_findings,
+    check_outputs,
+    dropped_rows,
+    make_response,
+)
 from .scipy_path import simulate_scipy
 from .threads import single_threaded_blas
 
@@ -331,8 +337,8 @@ def _simulate(
             Mg[:, idx],
         )
     resp = make_response(system, grid, Y, X, Uout, stats=stats)
-    resp.findings = run_checks(lm, resp, X, Ug, Mg, p, simulator.signals)
-    return make_response(system, grid, Y, X, Uout, resp.findings, stats)
+    attach_findings(resp, run_checks(lm, resp, X, Ug, Mg, p, simulator.signals))
+    return resp
 
 
 def _interval_values(grid, t, mi, ms):

@@ -2,8 +2,9 @@
 
 Run ``python benchmarks/run.py [--json PATH] [--repeat N] [--quick]``.  Every
 scenario is timed in one process: a warm-up run (which compiles the loop, once per
-machine), then the median of ``--repeat`` (default 5) runs.  The baseline, written
-below without python-control or wingctl's blocks, solves the same problem: the same
+machine), then the median of ``--repeat`` (default 5) runs, the paths timed in turn.
+The baseline, written below without python-control or wingctl's blocks, solves the
+same problem: the same
 equations (PCC wing with the closed-form mass series, actuator, EKF with its six
 covariance states, saturated PI with back-calculation), the same inputs linearly
 interpolated between the same samples, the same initial state, and tolerances rtol
@@ -53,6 +54,7 @@ from wingctl.model.mass import mass_series
 from wingctl.model.stiffness import damping, tail_stiffness, tube_stiffness_poly
 from wingctl.params import OBSERVER_TEST, STEP_TEST
 from wingctl.sim import Simulator, state_scales
+from wingctl.sim.threads import single_threaded_blas
 from wingctl.system import loop_model, trim_state
 
 
@@ -239,6 +241,20 @@ def _median_time(fn, repeat):
     return statistics.median(times), out
 
 
+def _interleaved_medians(fns, repeat):
+    """(median time, last result) of each function, timed in turn, round after round: the
+    machine's speed drifts (a shared virtual machine, up to 2x within a minute), and
+    interleaving puts each ratio's two sides in the same minutes."""
+    out = [fn() for fn in fns]  # warm-up (and the compilation, once per machine)
+    times = [[] for _ in fns]
+    for _ in range(repeat):
+        for i, fn in enumerate(fns):
+            t0 = time.perf_counter()
+            out[i] = fn()
+            times[i].append(time.perf_counter() - t0)
+    return [(statistics.median(ts), r) for ts, r in zip(times, out, strict=True)]
+
+
 def _initial(loop, x0, U):
     if isinstance(x0, str):
         return trim_state(loop, U[:, 0])
@@ -271,9 +287,7 @@ def time_scenarios(repeat: int, quick: bool, with_scipy: bool = True) -> list[di
             return baseline(p, t, U, xinit, kind == "closed", atol)
 
         rep = max(1, repeat)
-        tc, rc = _median_time(compiled, rep)
-        tv, rv = _median_time(sundials, max(1, rep // 2))
-        tb, (Fb, ab) = _median_time(base, rep)
+        (tc, rc), (tv, rv), (tb, (Fb, ab)) = _interleaved_medians([compiled, sundials, base], rep)
         ts, rs = None, None
         if with_scipy and t[-1] <= 21.0:
             t0 = time.perf_counter()
@@ -464,7 +478,10 @@ def main(argv=None) -> int:
         f"{os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.2f}"
     )
     print(HEADER)
-    rows = time_scenarios(args.repeat, args.quick, not args.no_scipy)
+    # one BLAS thread for every path: on matrices of 13 x 13 OpenBLAS's helper threads gain
+    # nothing and spin after each call, on the core the next timed run needs
+    with single_threaded_blas():
+        rows = time_scenarios(args.repeat, args.quick, not args.no_scipy)
     if not args.table_only:
         rows += batches(args)
     print(f"load average at the end {os.getloadavg()[0]:.2f}")

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 
 from ..errors import ParameterError
 from ..params import WingParams
+from ..params.wing import field_range
 
 __all__ = ["ParameterSpec", "field_spec", "fit_bounds", "parse_names", "select_free"]
 
@@ -59,19 +60,10 @@ def field_spec(name: str) -> ParameterSpec:
     >>> s.unit, s.lo, round(s.hi, 4), s.lo_open
     ('rad', 0, 1.5708, True)
     """
-    fields = {f.name: f for f in dataclasses.fields(WingParams)}
-    if name not in fields:
-        raise ParameterError(f"{name!r} is not a WingParams field")
-    m = fields[name].metadata
+    rng = field_range(name)  # ParameterError for a name that is not a field
+    m = {f.name: f for f in dataclasses.fields(WingParams)}[name].metadata
     return ParameterSpec(
-        name=name,
-        unit=m["unit"],
-        lo=m["lo"],
-        hi=m["hi"],
-        lo_open=m["lo_open"],
-        hi_open=m["hi_open"],
-        doc=m["doc"],
-        kind="int" if m["kind"] == "int" else "real",
+        name=name, doc=m["doc"], kind="int" if m["kind"] == "int" else "real", **rng
     )
 
 

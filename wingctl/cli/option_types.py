@@ -17,6 +17,7 @@ from typing import Any
 
 from ..errors import ParameterError
 from ..params import WingParams
+from ..params.wing import field_range
 
 __all__ = [
     "SEED_MAX",
@@ -190,11 +191,7 @@ def from_field(flag: str, field: str, what: str, metavar: str, **kwargs) -> Nume
     return NumericOption(
         flag=flag,
         what=what,
-        unit=m["unit"],
-        lo=m["lo"],
-        hi=m["hi"],
-        lo_open=m["lo_open"],
-        hi_open=m["hi_open"],
+        **field_range(field),
         why=f"the range of WingParams.{field}: {m['why']}",
         metavar=metavar,
         **kwargs,

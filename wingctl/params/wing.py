@@ -24,7 +24,7 @@ import numpy as np
 from . import bounds as B
 from .validation import ParameterError, check_consistency, check_field, param, range_text
 
-__all__ = ["PAPER", "ParameterError", "WingParams"]
+__all__ = ["PAPER", "ParameterError", "WingParams", "field_range"]
 
 
 @dataclass(frozen=True)
@@ -372,3 +372,19 @@ class WingParams:
 
 #: The paper's wing (every default of :class:`WingParams`).
 PAPER = WingParams()
+
+
+def field_range(name: str) -> dict[str, Any]:
+    """``unit``, ``lo``, ``hi``, ``lo_open`` and ``hi_open`` of a WingParams field, from its
+    metadata (every option or fit parameter tied to a field takes its range from here).
+
+    Raises
+    ------
+    ParameterError
+        ``name`` is not a WingParams field.
+    """
+    fields = {f.name: f for f in dataclasses.fields(WingParams)}
+    if name not in fields:
+        raise ParameterError(f"{name!r} is not a WingParams field")
+    m = fields[name].metadata
+    return {k: m[k] for k in ("unit", "lo", "hi", "lo_open", "hi_open")}

@@ -108,13 +108,15 @@ class _Request:
     """The compiled functions a Simulator asks for; two requests are equal when the loops'
     equations (CasADi's serialisation of them) and the options are, whatever the objects."""
 
-    def __init__(self, sim: Simulator, keys: list[tuple[int, bool]], compile: bool) -> None:
-        m = sim.model
+    def __init__(
+        self, model: LoopModel, rtol: float, solver: str, keys: list[tuple[int, bool]], compile
+    ) -> None:
+        m = model
         f = ca.Function("key", [m.x, m.u, m.m, m.p], [m.dx, m.y, m.y_valid, m.signals])
         digest = hashlib.sha256(f.serialize().encode()).hexdigest()
-        self.key = (digest, sim.rtol, sim.solver, tuple(keys), bool(compile))
-        self.sim: Simulator | None = sim
-        self.keys, self.compile = keys, compile
+        self.key = (digest, rtol, solver, tuple(keys), bool(compile))
+        self.model: LoopModel | None = model
+        self.rtol, self.solver, self.keys, self.compile = rtol, solver, keys, bool(compile)
 
     def __hash__(self) -> int:
         return hash(self.key)
@@ -128,18 +130,16 @@ def _functions(req: _Request) -> tuple[list[ca.Function], bool]:
     """The batch functions of a request and the output function, compiled (a memo: a study
     that builds many loops of one structure, e.g. a report's 43, generates the C once per
     process; the disk cache already spares the compiler)."""
-    sim, req.sim = req.sim, None  # the memo keeps the key, not the first Simulator
+    model, req.model = req.model, None  # the memo keeps the key, not the first loop
     fns = [
         batch_function(
-            sim.model, G, affine, sim.rtol, sim.solver, _BATCH.get((G, affine), _BATCH_DEFAULT)
+            model, G, affine, req.rtol, req.solver, _BATCH.get((G, affine), _BATCH_DEFAULT)
         )
         for G, affine in req.keys
     ]
-    signals = sim.model.function("signals")
-    fns.append(signals.map("signals_batch", "serial", _EVAL_BATCH, [3], []))
-    if req.compile and sim.solver == "rosenbrock":
-        loaded, compiled = compile_functions(fns, "wingctl_loop")
-        return loaded, compiled
+    fns.append(model.function("signals").map("signals_batch", "serial", _EVAL_BATCH, [3], []))
+    if req.compile and req.solver == "rosenbrock":
+        return compile_functions(fns, "wingctl_loop")
     return fns, False
 
 
@@ -190,7 +190,7 @@ class Simulator:
         self.nm = int(model.m.numel())
         shapes = sorted({1, max(1, group // 4), group})
         keys = [(G, False) for G in shapes] + [(G, True) for G in _AFFINE if G > group]
-        loaded, self.compiled = _functions(_Request(self, keys, compile))
+        loaded, self.compiled = _functions(_Request(model, self.rtol, solver, keys, compile))
         ny = int(model.y.numel())
         self._shapes = {
             key: BatchCall(

@@ -7,9 +7,9 @@ many libraries as the machine has cores, compiled in parallel: each library hold
 several functions, which share one copy of CasADi's integrator runtime in it (it
 is most of the source), so two libraries of two integrators compile in 2.2 s
 where four of one took 3.2 s on two cores (benchmarks/run.py, P6).  A library is
-named after the SHA-256 of its source, the compiler flags and the CasADi version,
-so an unchanged loop is compiled once per machine; a changed block gives new
-source and a new library.  Libraries are written to a temporary name and renamed,
+named after the SHA-256 of its source, the compiler flags, the processor and the
+CasADi version, so an unchanged loop is compiled once per machine; a changed block
+gives new source and a new library.  Libraries are written to a temporary name and renamed,
 so concurrent processes (Monte Carlo workers) never load a half-written file.
 
 Where no C compiler is found (or ``WINGCTL_NO_COMPILE=1``), the functions run
@@ -23,19 +23,28 @@ from __future__ import annotations
 
 import hashlib
 import os
+import platform
 import shutil
 import subprocess
 import tempfile
 from collections.abc import Sequence
+from functools import lru_cache
 from pathlib import Path
 
 import casadi as ca
 
-__all__ = ["FLAGS", "cache_dir", "compile_functions", "compiler"]
+__all__ = ["FLAGS", "NATIVE", "cache_dir", "compile_functions", "compiler"]
 
 #: Compiler flags: -O2 halves the run time of -O1 for twice its compile time (measured on
 #: the closed loop: 1.6 s against 0.9 s to compile, see benchmarks/run.py).
 FLAGS = ("-O2", "-fPIC", "-shared")
+
+#: Added where the compiler accepts them: code for this machine's instruction set (10 %
+#: less integration time on the paper's gusts, benchmarks/run.py), without fused
+#: multiply-adds, so the results are bit for bit those of plain -O2 (FMA contraction moved
+#: the gust run's outputs by up to 2e-6, at the solver tolerance).  Libraries built so are
+#: keyed by the processor (:func:`_processor`) as well.
+NATIVE = ("-march=native", "-ffp-contract=off")
 
 
 def cache_dir() -> Path:
@@ -57,6 +66,22 @@ def compiler() -> str | None:
     return shutil.which(os.environ.get("CC", "cc")) or shutil.which("gcc")
 
 
+@lru_cache(maxsize=1)
+def _processor() -> str:
+    """The processor's model and instruction-set flags (a library built with
+    :data:`NATIVE` runs only where they match: a shared home directory may serve several
+    machines)."""
+    try:
+        text = Path("/proc/cpuinfo").read_text()
+    except OSError:
+        return f"{platform.machine()} {platform.processor()}"
+    keep = [ln for ln in text.splitlines()[:40] if ln.split(":")[0].strip() in _CPU_KEYS]
+    return "\n".join(keep) or f"{platform.machine()} {platform.processor()}"
+
+
+_CPU_KEYS = ("vendor_id", "model name", "flags", "Features", "CPU part")
+
+
 def _source(functions: Sequence[ca.Function], name: str) -> str:
     cg = ca.CodeGenerator(f"{name}.c", {"with_header": False})
     for f in functions:
@@ -71,6 +96,10 @@ def _partition(n: int, parts: int) -> list[list[int]]:
     integrators, alike in size, before the small output function)."""
     k = max(1, min(parts, n))
     return [list(range(i, n, k)) for i in range(k)]
+
+
+def _start(cmd: list[str]) -> subprocess.Popen:
+    return subprocess.Popen(cmd, stderr=subprocess.PIPE, text=True)
 
 
 def compile_functions(
@@ -111,7 +140,7 @@ def compile_functions(
             stem = f"{name}_{'_'.join(f.name() for f in members)}"[:120]
             src = _source(members, stem)
             key = hashlib.sha256(
-                "\n".join([src, cc, *FLAGS, ca.__version__]).encode()
+                "\n".join([src, cc, *FLAGS, *NATIVE, _processor(), ca.__version__]).encode()
             ).hexdigest()[:24]
             lib = cache_dir() / f"{stem}_{key}.so"
             libs.append(lib)
@@ -120,10 +149,13 @@ def compile_functions(
             c_file = Path(d) / f"{stem}.c"
             c_file.write_text(src)
             out = Path(d) / lib.name
-            cmd = [cc, *FLAGS, str(c_file), "-o", str(out), "-lm"]
-            jobs.append((subprocess.Popen(cmd, stderr=subprocess.PIPE, text=True), out, lib))
-        for proc, out, lib in jobs:
+            files = [str(c_file), "-o", str(out), "-lm"]
+            jobs.append((_start([cc, *FLAGS, *NATIVE, *files]), [cc, *FLAGS, *files], out, lib))
+        for proc, plain, out, lib in jobs:
             _, err = proc.communicate()
+            if proc.returncode != 0:  # a compiler without -march=native: the plain flags
+                proc = _start(plain)
+                _, err = proc.communicate()
             if proc.returncode != 0:
                 raise RuntimeError(f"the C compiler failed on {out.stem}.c: {err[-2000:]}")
             os.replace(out, lib)

@@ -31,6 +31,10 @@ of input samples:
   parameters and the state scaling are run-time arguments, so one compiled
   loop serves every parameter set (Monte Carlo) and tolerance scaling.
 
+The first Simulator of a process asks glibc to keep 16 MiB of freed heap
+(:mod:`.memory`): without it a 60 s run spends a third of its time faulting in
+the pages of its arrays.
+
 States are integrated scaled by their typical magnitudes (the blocks'
 declarations), with ``abstol = reltol = rtol`` on the scaled states, i.e.
 ``atol_i = rtol * scale_i`` on the physical ones.
@@ -57,6 +61,7 @@ from ..system.compose import LoopModel
 from .batch_call import BatchCall
 from .compiler import compile_functions
 from .group_function import MAX_STEPS, batch_function, controls_per_group
+from .memory import keep_heap_pad
 from .samples import (
     JUMP_TOL,
     affine_kinks,
@@ -182,6 +187,7 @@ class Simulator:
             raise ValueError(f"rtol = {rtol!r} is outside its valid range [1e-14, 1e-2]")
         if isinstance(group, bool) or not isinstance(group, int) or not 1 <= group <= 256:
             raise ValueError(f"group = {group!r} must be an integer in [1, 256]")
+        keep_heap_pad()  # a run's arrays reuse the last run's pages (see .memory)
         self.model = model
         self.rtol = float(rtol)
         self.solver = solver

@@ -50,16 +50,17 @@ class BatchCall:
         for i, a in enumerate((self.zend, self.X, self.Y, self.V)):
             self._buf.set_res(i, memoryview(a))
 
-    def __call__(self, z, C, pp):
-        """(zend (n, size), X (n, G size), Y, V (ny, G size)) for controls C (n_ctrl, size).
+    def __call__(self, z, C, pp, used: int):
+        """(z_end (n,), X (n, G used), Y, V (ny, G used)) for controls C (n_ctrl, size) of
+        which the first ``used`` groups are real (the rest padding).
 
-        The results are views of the shape's buffers, valid until the next call; calls from
-        several threads are serialised (the buffers are shared).
+        The results are copies: calls from several threads are serialised (the buffers
+        are shared).
         """
         with self._lock:
-            return self._call(z, C, pp)
+            return self._call(z, C, pp, used)
 
-    def _call(self, z, C, pp):
+    def _call(self, z, C, pp, used: int):
         self.z[:] = z
         self.C[:] = C.ravel(order="F")
         key = pp.tobytes()
@@ -74,10 +75,11 @@ class BatchCall:
                 "(a blow-up, or a discontinuity the solver cannot pass), or a derivative was "
                 "not finite"
             )
-        n, ny = self.z.size, self.Y.size // (self.G * self.size)
+        n, ny, k = self.z.size, self.Y.size // (self.G * self.size), self.G * used
+        # Fortran-ordered buffers: the used columns are their leading part
         return (
-            self.zend.reshape((n, self.size), order="F").copy(),
-            self.X.reshape((n, self.G * self.size), order="F").copy(),
-            self.Y.reshape((ny, self.G * self.size), order="F").copy(),
-            self.V.reshape((ny, self.G * self.size), order="F").copy(),
+            self.zend[(used - 1) * n : used * n].copy(),
+            self.X[: n * k].reshape((n, k), order="F").copy(),
+            self.Y[: ny * k].reshape((ny, k), order="F").copy(),
+            self.V[: ny * k].reshape((ny, k), order="F").copy(),
         )

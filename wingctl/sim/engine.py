@@ -284,7 +284,7 @@ class Simulator:
                 i += 1
             C = self._controls(t, U, Mi, M, batch, shape)
             try:
-                zend, Xs, Ys, Vs = shape(z, C, pp)
+                z, Xs, Ys, Vs = shape(z, C, pp, len(batch))
             except RuntimeError as exc:
                 end = float(t[min(batch[-1] + G, N)])
                 raise SimulationError(
@@ -297,9 +297,8 @@ class Simulator:
             a, b = batch[0] + 1, batch[-1] + G + 1  # the batch's samples, contiguous
             n = b - a
             Xs = Xs[:, :n]
-            r = np.abs(Xs)
-            if not np.all(r < DIVERGENCE_BOUND):
-                bad = np.argwhere(~(r < DIVERGENCE_BOUND))
+            if not np.abs(Xs).max() < DIVERGENCE_BOUND:  # NaN fails the test too
+                bad = np.argwhere(~(np.abs(Xs) < DIVERGENCE_BOUND))
                 j, col = int(bad[0][0]), int(bad[0][1])
                 labels = list(state_labels) if state_labels is not None else None
                 raise SimulationError(
@@ -311,7 +310,6 @@ class Simulator:
             X[:, a:b] = Xs * sig[:, None]
             Y[:, a:b] = Ys[:, :n]
             V[:, a:b] = Vs[:, :n]
-            z = zend[:, len(batch) - 1].copy()
         stats = {
             "groups": len(groups),
             "affine_groups": sum(g[2] for g in groups),

@@ -31,6 +31,7 @@ from wingctl.disturbances.gusts import PAPER_GUSTS, schedule
 from wingctl.errors import SaturationWarning
 from wingctl.params import STEP_TEST
 from wingctl.sim import Simulator
+from wingctl.sim.threads import single_threaded_blas
 from wingctl.system import loop_model
 
 LOOPS = {
@@ -47,15 +48,21 @@ def _inputs(loop, alpha):
 
 
 def cpu_time(loop, t, alpha, repeat: int) -> float:
-    """Median process CPU time (s) of one compiled run of ``loop`` from its trim."""
+    """Median process CPU time (s) of one compiled run of ``loop`` from its trim.
+
+    With one BLAS thread: the process's CPU time counts every thread, and OpenBLAS's
+    helpers spin after each numpy call (they made a quasi-steady run count twice the
+    unsteady one's CPU time after a Monte Carlo batch in benchmarks/run.py).
+    """
     sim = Simulator(loop_model(loop))
     inputs = _inputs(loop, alpha)
-    wingctl.simulate(loop, t, inputs, "trim", simulator=sim)  # warm-up
-    times = []
-    for _ in range(repeat):
-        c0 = time.process_time()
-        wingctl.simulate(loop, t, inputs, "trim", simulator=sim)
-        times.append(time.process_time() - c0)
+    with single_threaded_blas():
+        wingctl.simulate(loop, t, inputs, "trim", simulator=sim)  # warm-up
+        times = []
+        for _ in range(repeat):
+            c0 = time.process_time()
+            wingctl.simulate(loop, t, inputs, "trim", simulator=sim)
+            times.append(time.process_time() - c0)
     return statistics.median(times)
 
 

@@ -12,9 +12,11 @@ import pytest
 from wingctl.sim import memory
 
 
-def _pad_in_fresh_process(value: str | None) -> subprocess.CompletedProcess:
+def _pad_in_fresh_process(value: str | None, **extra: str) -> subprocess.CompletedProcess:
     env = dict(os.environ)
     env.pop("WINGCTL_TOP_PAD", None)
+    env.pop("MALLOC_TOP_PAD_", None)
+    env.update(extra)
     if value is not None:
         env["WINGCTL_TOP_PAD"] = value
     # the module alone, without importing the package (it needs nothing of it)
@@ -36,6 +38,8 @@ def test_the_pad_is_set_once_per_process_and_can_be_changed_or_left_alone():
     assert _pad_in_fresh_process(None).stdout.strip() == str(memory.TOP_PAD)
     assert _pad_in_fresh_process(str(2**20)).stdout.strip() == str(2**20)
     assert _pad_in_fresh_process("0").stdout.strip() == "0"
+    # the user's own glibc setting is not overwritten
+    assert _pad_in_fresh_process(None, MALLOC_TOP_PAD_="1048576").stdout.strip() == "0"
 
 
 @pytest.mark.parametrize("bad", ["-1", "lots", str(2**30 + 1), "1.5"])

@@ -13,7 +13,8 @@ glibc manual, "Malloc Tunable Parameters"), which takes the faults to zero.
 The setting belongs to the process, not to wingctl: it is made once, by the
 first :class:`~wingctl.sim.Simulator`, and costs at most :data:`TOP_PAD` bytes of
 resident memory.  ``WINGCTL_TOP_PAD`` (bytes) changes the amount; ``0`` leaves
-the allocator untouched.  On a C library other than glibc nothing is done.
+the allocator untouched, and so does a pad the user gave glibc itself
+(``MALLOC_TOP_PAD_``).  On a C library other than glibc nothing is done.
 """
 
 from __future__ import annotations
@@ -40,8 +41,8 @@ def keep_heap_pad() -> int:
     Returns
     -------
     int
-        The pad set, bytes; 0 when nothing was set (``WINGCTL_TOP_PAD=0``, or not
-        glibc).
+        The pad set, bytes; 0 when nothing was set (``WINGCTL_TOP_PAD=0``, the user's
+        own ``MALLOC_TOP_PAD_``, or not glibc).
 
     Raises
     ------
@@ -59,7 +60,7 @@ def keep_heap_pad() -> int:
             raise ValueError(
                 f"WINGCTL_TOP_PAD = {raw!r} must be an integer number of bytes in [0, 2**30]"
             )
-    if pad == 0 or platform.libc_ver()[0] != "glibc":
+    if pad == 0 or "MALLOC_TOP_PAD_" in os.environ or platform.libc_ver()[0] != "glibc":
         return 0
     libc = ctypes.CDLL(ctypes.util.find_library("c"))
     return pad if libc.mallopt(_M_TOP_PAD, ctypes.c_int(pad)) == 1 else 0

@@ -109,23 +109,56 @@ def test_a_failed_integration_is_an_error_with_its_time_span():
         wingctl.simulate(blk, t, {"w": 0.0}, {"x": 1.0})
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=80, deadline=None)
 @given(
     n=st.integers(1, 4),
     N=st.integers(1, 400),
     seed=st.integers(0, 2**31 - 1),
     noise=st.sampled_from([0.0, 1e-3, 1.0]),
     shift=st.sampled_from([0.0, 0.5]),
+    rest=st.sampled_from([0.0, 0.3]),
+    spread=st.sampled_from([1.0, 1e3]),
 )
-def test_smallest_eigenvalue_is_eigvalsh_exactly(n, N, seed, noise, shift):
+def test_smallest_eigenvalue_is_eigvalsh_exactly(n, N, seed, noise, shift, rest, spread):
+    """Exact value and first index, also where the series rests (ties) and where it moves
+    along a large eigenvalue far above the smallest (the screening's hard cases)."""
     rng = np.random.default_rng(seed)
     A, B = rng.normal(size=(2, n, n))
-    s = np.linspace(0.0, 1.0, N)[:, None, None]
+    s = np.linspace(0.0, 1.0, N)
+    s = np.where(s < rest, 0.0, s)[:, None, None]  # at rest over the first part: ties
     X = A + np.sin(7.0 * s) * B + noise * rng.normal(size=(N, n, n))
     S = X @ np.swapaxes(X, 1, 2) - shift * np.eye(n)
+    v = np.zeros(n)
+    v[0] = 1.0
+    S = S + (spread - 1.0) * (1.0 + np.cos(3.0 * s)) * np.outer(v, v)
     lam = np.linalg.eigvalsh(S)[:, 0]
     value, k = smallest_eigenvalue(S, stride=8)
     assert value == lam.min() and k == int(np.argmin(lam))
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    n=st.integers(1, 7), seed=st.integers(0, 2**31 - 1), gap=st.sampled_from([0.0, 1e-14, 1e-6])
+)
+def test_the_screening_certifies_only_matrices_above_the_shift(n, seed, gap):
+    """_certainly_above never says lambda_min > mu wrongly, also for a gap at rounding
+    level and for singular shifted matrices (gap 0), and says it where the gap is clear."""
+    from wingctl.observers.covariance import _certainly_above
+
+    rng = np.random.default_rng(seed)
+    Q = np.linalg.qr(rng.normal(size=(64, n, n)))[0]
+    lam = np.sort(rng.uniform(0.0, 1e3, size=(64, n)), axis=1)
+    mu = 0.37
+    lam = lam - lam[:, :1] + mu + gap  # smallest eigenvalue mu + gap, the others spread
+    S = Q @ (lam[:, :, None] * np.swapaxes(Q, 1, 2))
+    S = 0.5 * (S + np.swapaxes(S, 1, 2))
+    ok = _certainly_above(S, mu)
+    exact = np.linalg.eigvalsh(S)[:, 0]
+    assert np.all(exact[ok] > mu)
+    if gap == 0.0:
+        assert not ok.any()
+    if gap == 1e-6 and n <= 3:  # far above the margin 8 n^2 eps ||S||_F ~ 1e-10
+        assert ok.all()
 
 
 def test_loops_of_one_structure_share_compiled_functions_but_not_results(params):

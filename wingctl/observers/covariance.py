@@ -96,7 +96,12 @@ def smallest_eigenvalue(S: np.ndarray, stride: int = 32) -> tuple[float, int]:
     Analysis*, Thm 4.3.1) |lambda_min(A) - lambda_min(B)| <= ||A - B||_2 <=
     ||A - B||_F.  A matrix whose bound lies above the smallest value found cannot
     hold the minimum and is skipped; on a covariance that moves smoothly between
-    samples that is nearly all of them.
+    samples that is nearly all of them.  Of the rest, a matrix B for which
+    B - lambda I (lambda the anchors' smallest value) is certainly positive definite
+    is skipped too: a Cholesky elimination that stays positive with a margin above
+    its rounding (:func:`_certainly_above`).  The Weyl
+    bound is loose where the matrices move along their large eigenvalues (the EKF's
+    angle-of-attack variance), which the minors see through.
 
     Parameters
     ----------
@@ -116,10 +121,12 @@ def smallest_eigenvalue(S: np.ndarray, stride: int = 32) -> tuple[float, int]:
     lam_a = np.linalg.eigvalsh(S[anchors])[:, 0]
     # each matrix against its nearest anchor
     near = np.minimum((np.arange(N) + stride // 2) // stride, anchors.size - 1)
-    dist = np.sqrt(np.sum((S - S[anchors[near]]) ** 2, axis=(1, 2)))
+    D = S - S[anchors[near]]
+    dist = np.sqrt(np.einsum("ijk,ijk->i", D, D))
     bound = lam_a[near] - dist
     best = float(lam_a.min())
     cand = np.flatnonzero(bound <= best)
+    cand = cand[~_certainly_above(S[cand], best) | (dist[cand] == 0.0)]
     # a matrix equal to its anchor (a run at rest) has the anchor's eigenvalues exactly
     lam = lam_a[near[cand]].copy()
     moved = dist[cand] > 0.0
@@ -127,6 +134,30 @@ def smallest_eigenvalue(S: np.ndarray, stride: int = 32) -> tuple[float, int]:
         lam[moved] = np.linalg.eigvalsh(S[cand[moved]])[:, 0]
     k = int(np.argmin(lam))
     return float(lam[k]), int(cand[k])
+
+
+def _certainly_above(S: np.ndarray, mu: float) -> np.ndarray:
+    """Per matrix of the stack S (N, n, n): True where lambda_min(S_i) > mu for certain.
+
+    Cholesky's elimination (no pivoting, vectorised over the stack) of
+    M = S_i - (mu + delta) I: where every pivot is positive, the computed factors are
+    exactly those of a positive definite M + E with ||E||_2 <= n gamma_(n+1) ||M||
+    (Higham, *Accuracy and Stability of Numerical Algorithms*, Thm 10.3), and
+    delta = 8 n^2 eps ||S_i - mu I||_F exceeds that, so S_i - mu I is positive
+    definite in exact arithmetic.  A NaN is never certified.
+    """
+    N, n = S.shape[0], S.shape[-1]
+    eye = np.eye(n)
+    M = S - mu * eye
+    delta = 8.0 * n * n * np.finfo(float).eps * np.sqrt(np.einsum("ijk,ijk->i", M, M))
+    A = M - delta[:, None, None] * eye
+    ok = np.ones(N, bool)
+    for k in range(n):
+        d = A[:, k, k]
+        ok &= d > 0.0
+        col = A[:, k + 1 :, k] / np.where(ok, d, 1.0)[:, None]
+        A[:, k + 1 :, k + 1 :] -= col[:, :, None] * A[:, k, k + 1 :][:, None, :]
+    return ok
 
 
 def _square(name: str, value, unit: str, n: int = 3) -> np.ndarray:

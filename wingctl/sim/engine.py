@@ -272,6 +272,14 @@ class Simulator:
         af = tuple(G for G, affine in self._shapes if affine)
         groups = sample_groups(jump_samples(t, U, Mi), pw, affine_kinks(U), af)
         z = np.asarray(x0, dtype=float) / sig
+        # every group's controls, one array per shape, built at once (a column per group)
+        starts: dict[tuple[int, bool], list[int]] = {}
+        for g in groups:
+            starts.setdefault(g[1:], []).append(g[0])
+        ctrl = {
+            key: self._controls(t, U, Mi, M, ks, self._shapes[key]) for key, ks in starts.items()
+        }
+        used = dict.fromkeys(starts, 0)
         calls = 0
         i = 0
         while i < len(groups):
@@ -282,7 +290,12 @@ class Simulator:
             while i < len(groups) and groups[i][1:] == key and len(batch) < shape.size:
                 batch.append(groups[i][0])
                 i += 1
-            C = self._controls(t, U, Mi, M, batch, shape)
+            C = ctrl[key][:, used[key] : used[key] + len(batch)]
+            used[key] += len(batch)
+            if len(batch) < shape.size:  # padding: zero-length groups, skipped by the batch
+                pad = np.zeros((shape.n_ctrl, shape.size - len(batch)))
+                pad[2 + self.nu * (G + 1) :] = 1.0  # masks set: nothing reads a sample
+                C = np.hstack([C, pad])
             try:
                 z, Xs, Ys, Vs = shape(z, C, pp, len(batch))
             except RuntimeError as exc:
@@ -330,20 +343,20 @@ class Simulator:
             out[:, a:b] = np.asarray(self._signals(*args, p))[:, : b - a]
         return out
 
-    def _controls(self, t, U, Mi, M, batch, shape: BatchCall) -> np.ndarray:
+    def _controls(self, t, U, Mi, M, starts, shape: BatchCall) -> np.ndarray:
+        """Controls (n_ctrl, len(starts)) of the groups of one shape starting at
+        ``starts`` (layout in :mod:`.group_function`)."""
         G, nu, nm = shape.G, self.nu, self.nm
-        C = np.zeros((shape.n_ctrl, shape.size))
-        ks = np.asarray(batch)
-        C[0, : ks.size] = t[ks]
-        C[1, : ks.size] = t[ks + 1] - t[ks]
+        ks = np.asarray(starts)
+        C = np.empty((shape.n_ctrl, ks.size))
+        C[0] = t[ks]
+        C[1] = t[ks + 1] - t[ks]
         idx = ks[:, None] + np.arange(G + 1)[None, :]
         # column-major (sample by sample), as the group function reshapes it
-        C[2 : 2 + nu * (G + 1), : ks.size] = U[:, idx].transpose(1, 2, 0).reshape(ks.size, -1).T
+        C[2 : 2 + nu * (G + 1)] = U[:, idx].transpose(1, 2, 0).reshape(ks.size, -1).T
         if nm:
             off = 2 + nu * (G + 1)
             idm = ks[:, None] + np.arange(G)[None, :]
-            C[off : off + nm, : ks.size] = Mi[:, ks]
-            C[off + nm :, : ks.size] = M[:, idm + 1].transpose(1, 2, 0).reshape(ks.size, -1).T
-        if ks.size < shape.size:  # padding: zero-length groups, skipped by the batch
-            C[2 + nu * (G + 1) :, ks.size :] = 1.0
+            C[off : off + nm] = Mi[:, ks]
+            C[off + nm :] = M[:, idm + 1].transpose(1, 2, 0).reshape(ks.size, -1).T
         return C

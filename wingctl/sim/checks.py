@@ -94,6 +94,31 @@ def _check_bounds(label: str, sig, t: np.ndarray, u: np.ndarray, block: str) -> 
     )
 
 
+def _direct_sources(lm: LoopModel) -> dict[str, tuple[str, int]]:
+    """Block signals that are a loop input or output: ``{"block.signal": ("u" or "y",
+    row)}``, from the connection maps (:meth:`LoopModel.derived` keeps it)."""
+    sysm = lm.system
+    Im, Cm, Om = (np.asarray(a) for a in (sysm.input_map, sysm.connect_map, sysm.output_map))
+    n_out = Cm.shape[1]
+    outs = [f"{s.name}.{o}" for s in sysm.syslist for o in s.output_labels]
+    ins = [f"{s.name}.{i}" for s in sysm.syslist for i in s.input_labels]
+    direct: dict[str, tuple[str, int]] = {}
+    # block outputs that are loop outputs
+    for r in range(Om.shape[0]):
+        nz = np.flatnonzero(Om[r])
+        if nz.size == 1 and Om[r, nz[0]] == 1.0 and nz[0] < n_out:
+            direct.setdefault(outs[nz[0]], ("y", r))
+    # block inputs fed by one loop input or by one block output already known
+    for r, name in enumerate(ins):
+        src_u, src_y = np.flatnonzero(Im[r]), np.flatnonzero(Cm[r])
+        if src_u.size == 1 and src_y.size == 0 and Im[r, src_u[0]] == 1.0:
+            direct[name] = ("u", int(src_u[0]))
+        elif src_y.size == 1 and src_u.size == 0 and Cm[r, src_y[0]] == 1.0:
+            if outs[src_y[0]] in direct:
+                direct[name] = direct[outs[src_y[0]]]
+    return direct
+
+
 class _Signals:
     """Every block output and input along a run, each found the cheapest way on first use.
 
@@ -104,27 +129,9 @@ class _Signals:
     def __init__(self, lm: LoopModel, resp, X, U, M, p, evaluate=None) -> None:
         self.lm, self.args, self.evaluate = lm, (X, U, M, p), evaluate
         self._all: dict | None = None
-        sysm = lm.system
-        self._direct: dict[str, np.ndarray] = {}
-        U_resp = np.atleast_2d(resp.inputs)
-        Y_resp = np.atleast_2d(resp.outputs)
-        Im, Cm, Om = (np.asarray(a) for a in (sysm.input_map, sysm.connect_map, sysm.output_map))
-        n_out = Cm.shape[1]
-        outs = [f"{s.name}.{o}" for s in sysm.syslist for o in s.output_labels]
-        ins = [f"{s.name}.{i}" for s in sysm.syslist for i in s.input_labels]
-        # block outputs that are loop outputs
-        for r in range(Om.shape[0]):
-            nz = np.flatnonzero(Om[r])
-            if nz.size == 1 and Om[r, nz[0]] == 1.0 and nz[0] < n_out:
-                self._direct.setdefault(outs[nz[0]], Y_resp[r])
-        # block inputs fed by one loop input or by one block output already known
-        for r, name in enumerate(ins):
-            src_u, src_y = np.flatnonzero(Im[r]), np.flatnonzero(Cm[r])
-            if src_u.size == 1 and src_y.size == 0 and Im[r, src_u[0]] == 1.0:
-                self._direct[name] = U_resp[src_u[0]]
-            elif src_y.size == 1 and src_u.size == 0 and Cm[r, src_y[0]] == 1.0:
-                if outs[src_y[0]] in self._direct:
-                    self._direct[name] = self._direct[outs[src_y[0]]]
+        rows = {"u": np.atleast_2d(resp.inputs), "y": np.atleast_2d(resp.outputs)}
+        src = lm.derived("direct_sources", _direct_sources)
+        self._direct = {name: rows[kind][r] for name, (kind, r) in src.items()}
 
     def get(self, name: str) -> np.ndarray:
         """A block signal ``"block.signal"`` along the run."""

@@ -266,7 +266,7 @@ class Simulator:
         Y = np.empty((ny, N + 1))
         V = np.empty((ny, N + 1))
         X[:, 0] = x0
-        y0, v0 = lm.function("g")(x0, U[:, 0], M[:, 0], p)
+        y0, v0 = lm.numeric("g")(x0, U[:, 0], M[:, 0], p)
         Y[:, 0], V[:, 0] = np.asarray(y0).ravel(), np.asarray(v0).ravel()
         pw = tuple(G for G, affine in self._shapes if not affine)
         af = tuple(G for G, affine in self._shapes if affine)

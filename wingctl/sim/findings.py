@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import lru_cache
 
 import numpy as np
 
@@ -154,11 +155,34 @@ class SaturationReport:
         return text + " (details: response.saturation)"
 
 
+@lru_cache(maxsize=64)
+def _reachable_lift(p) -> tuple[float, ...]:
+    """Lift at the pressure limits and the angle-of-attack limits, N (a pure function of
+    the wing, kept: a study runs many loops of one wing)."""
+    from ..blocks.wing import ALPHA_LIMIT
+    from ..model.lift import lift_force
+    from ..model.statics import equilibrium_theta
+
+    return tuple(
+        float(lift_force(equilibrium_theta(P, a, p), a, p))
+        for P in (p.P_min, p.P_max)
+        for a in (-ALPHA_LIMIT, ALPHA_LIMIT)
+    )
+
+
+@lru_cache(maxsize=64)
+def _rejection_range(F_ref: float, p) -> tuple[float, float]:
+    """:func:`~wingctl.model.statics.full_rejection_range`, kept (as above)."""
+    from ..model.statics import full_rejection_range
+
+    return full_rejection_range(F_ref, p)
+
+
 def saturation_check(view: BlockView) -> list[Finding]:
     """The lift inversion's run check: was the lift reference reachable? (module notes)."""
     from ..blocks.wing import ALPHA_LIMIT
     from ..model.lift import lift_force
-    from ..model.statics import equilibrium_theta, full_rejection_range
+    from ..model.statics import equilibrium_theta
 
     p = view.model.config
     F_ref = view.inputs["F_ref"]
@@ -172,11 +196,7 @@ def saturation_check(view: BlockView) -> list[Finding]:
     tol = 1e-9  # N: a reference on the boundary is reachable (rounding of the fit)
     unreach = (F_ref < F_lo - tol) | (F_ref > F_hi + tol)
     sat = (P_cmd <= p.P_min) | (P_cmd >= p.P_max)
-    ends = [
-        float(lift_force(equilibrium_theta(P, a, p), a, p))
-        for P in (p.P_min, p.P_max)
-        for a in (-ALPHA_LIMIT, ALPHA_LIMIT)
-    ]
+    ends = _reachable_lift(p)
     rep = SaturationReport(
         unreachable=_intervals(t, unreach),
         unreachable_time=_duration(t, unreach),
@@ -192,7 +212,7 @@ def saturation_check(view: BlockView) -> list[Finding]:
         if F_l is not None:
             rep.max_lift_error = float(np.max(np.abs(F_l - F_ref)[unreach]))
     if np.ptp(F_ref) == 0.0:
-        a0, a1 = full_rejection_range(float(F_ref[0]), p)
+        a0, a1 = _rejection_range(float(F_ref[0]), p)
         if a1 >= -ALPHA_LIMIT and a0 <= ALPHA_LIMIT:
             rep.rejection_range = (float(a0), float(a1))
     data = {"saturation": rep}

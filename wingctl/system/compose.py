@@ -123,6 +123,13 @@ class LoopModel:
             p[a:b] = v
         return p
 
+    def derived(self, key: str, build):
+        """A value derived from the loop alone, built by ``build(self)`` on first use and
+        kept with the model (e.g. the run checks' map of the signals)."""
+        if ("derived", key) not in self._cache:
+            self._cache[("derived", key)] = build(self)
+        return self._cache[("derived", key)]
+
     # -- numeric functions (built on first use) ------------------------------------
     def numeric(self, kind: str) -> NumericFunction:
         """:meth:`function` for fast repeated numeric calls (built once per loop model)."""

@@ -3,10 +3,11 @@
 Run ``python benchmarks/hydro.py [--repeat N] [--json PATH]`` (``benchmarks/run.py``
 prints its first row as P9).  Each row times ``wingctl.simulate`` on the compiled
 path (CasADi's Rosenbrock method as C; the loop is built and compiled once before,
-with its ``Simulator``) in process CPU time, the median of ``--repeat`` runs after a
-warm-up, for the same loop with the quasi-steady and with the unsteady wing
-(``WingParams.hydro``), and their ratio.  The issue's budget: the unsteady plant
-costs no more than 2x the quasi-steady one.
+with its ``Simulator``), for the same loop with the quasi-steady and with the
+unsteady wing (``WingParams.hydro``), and their ratio: wall-clock medians of
+``--repeat`` runs after a warm-up, the two loops timed in turn with one BLAS thread
+(process CPU time, used before, counted helper threads and gave a 0.5x row).  The
+issue's budget: the unsteady plant costs no more than 2x the quasi-steady one.
 
 Rows: the actuated wing alone (the plant), the paper's closed loop (its
 observer stays on the quasi-steady model), and the closed loop with the
@@ -47,30 +48,33 @@ def _inputs(loop, alpha):
     return {"P_cmd": 53582.0, "alpha": alpha}
 
 
-def cpu_time(loop, t, alpha, repeat: int) -> float:
-    """Median process CPU time (s) of one compiled run of ``loop`` from its trim.
-
-    With one BLAS thread: the process's CPU time counts every thread, and OpenBLAS's
-    helpers spin after each numpy call (they made a quasi-steady run count twice the
-    unsteady one's CPU time after a Monte Carlo batch in benchmarks/run.py).
-    """
+def _run(loop, t, alpha):
+    """A function running ``loop`` on (t, alpha) from its trim, compiled and warmed."""
     sim = Simulator(loop_model(loop))
     inputs = _inputs(loop, alpha)
-    with single_threaded_blas():
-        wingctl.simulate(loop, t, inputs, "trim", simulator=sim)  # warm-up
-        times = []
-        for _ in range(repeat):
-            c0 = time.process_time()
-            wingctl.simulate(loop, t, inputs, "trim", simulator=sim)
-            times.append(time.process_time() - c0)
-    return statistics.median(times)
+
+    def run():
+        return wingctl.simulate(loop, t, inputs, "trim", simulator=sim)
+
+    run()  # warm-up (and the compilation, once per machine)
+    return run
 
 
 def ratio(make, t, alpha, repeat: int) -> tuple[float, float]:
-    """(quasi-steady s, unsteady s) of the loop ``make(params)`` on (t, alpha)."""
-    tq = cpu_time(make(wingctl.WingParams()), t, alpha, repeat)
-    tu = cpu_time(make(wingctl.WingParams(hydro="unsteady")), t, alpha, repeat)
-    return tq, tu
+    """(quasi-steady s, unsteady s) of the loop ``make(params)`` on (t, alpha): medians of
+    wall-clock times, the two timed in turn (the machine's speed drifts)."""
+    runs = [
+        _run(make(p), t, alpha)
+        for p in (wingctl.WingParams(), wingctl.WingParams(hydro="unsteady"))
+    ]
+    times: list[list[float]] = [[], []]
+    with single_threaded_blas():
+        for _ in range(repeat):
+            for k, run in enumerate(runs):
+                c0 = time.perf_counter()
+                run()
+                times[k].append(time.perf_counter() - c0)
+    return statistics.median(times[0]), statistics.median(times[1])
 
 
 def main(argv=None) -> int:
@@ -79,7 +83,7 @@ def main(argv=None) -> int:
     ap.add_argument("--repeat", type=int, default=9, help="timed runs per row (median)")
     ap.add_argument("--json", metavar="PATH", help="write the rows as JSON")
     args = ap.parse_args(argv)
-    print(f"wingctl {wingctl.__version__}, {os.cpu_count()} CPUs, process CPU time, median of "
+    print(f"wingctl {wingctl.__version__}, {os.cpu_count()} CPUs, wall clock, median of "
           f"{args.repeat}")  # fmt: skip
     tg = PAPER_GUSTS.time(0.01)
     ts = np.linspace(0.0, STEP_TEST.duration, round(STEP_TEST.duration / 0.01) + 1)

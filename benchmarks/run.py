@@ -25,7 +25,7 @@ the first ``wingctl simulate`` of a 20 s gust file in a fresh process with an em
 compilation cache (cold start, compilation included) and again with it filled; P7,
 ``wingctl --help``; P8, how long a Monte Carlo batch takes to stop after Ctrl-C; P9,
 the closed loop with the unsteady wing against the quasi-steady one on the gusts
-(process CPU time; ``benchmarks/hydro.py`` has the other loops).
+(wall clock, the two timed in turn; ``benchmarks/hydro.py`` has the other loops).
 """
 
 from __future__ import annotations
@@ -437,7 +437,7 @@ def batches(args) -> list[dict]:
     name = "closed loop, paper's observer"
     tq, tu = ratio(LOOPS[name], tg, gusts.PAPER_GUSTS.alpha(tg), max(3, args.repeat))
     add(
-        f"P9: the unsteady wing, {name}, 20 s of gusts (CPU, x quasi-steady {tq:.4f} s)",
+        f"P9: the unsteady wing, {name}, 20 s of gusts (x quasi-steady {tq:.4f} s)",
         tu,
         f"< 2x: {tu / tq:.2f}x",
         quasi_steady_s=tq,

@@ -12,7 +12,12 @@ import wingctl
 from wingctl.blocks import Block, Signal, define
 from wingctl.disturbances import gusts
 from wingctl.errors import SimulationError
-from wingctl.observers.covariance import smallest_eigenvalue
+from wingctl.observers.covariance import (
+    covariance_from_states,
+    covariance_to_states,
+    smallest_covariance_eigenvalue,
+    smallest_eigenvalue,
+)
 from wingctl.params import STEP_TEST
 from wingctl.sim.samples import AFFINE_TOL, affine_kinks, sample_groups
 
@@ -131,9 +136,12 @@ def test_smallest_eigenvalue_is_eigvalsh_exactly(n, N, seed, noise, shift, rest,
     v = np.zeros(n)
     v[0] = 1.0
     S = S + (spread - 1.0) * (1.0 + np.cos(3.0 * s)) * np.outer(v, v)
+    S = covariance_from_states(covariance_to_states(S))  # exactly symmetric
     lam = np.linalg.eigvalsh(S)[:, 0]
     value, k = smallest_eigenvalue(S, stride=8)
     assert value == lam.min() and k == int(np.argmin(lam))
+    # the same from the unique entries (the EKF's covariance states)
+    assert smallest_covariance_eigenvalue(covariance_to_states(S), stride=8) == (value, k)
 
 
 @settings(max_examples=60, deadline=None)

@@ -27,6 +27,7 @@ __all__ = [
     "covariance_to_states",
     "floor_process_noise",
     "guarded_q",
+    "smallest_covariance_eigenvalue",
     "smallest_eigenvalue",
 ]
 
@@ -99,9 +100,9 @@ def smallest_eigenvalue(S: np.ndarray, stride: int = 32) -> tuple[float, int]:
     samples that is nearly all of them.  Of the rest, a matrix B for which
     B - lambda I (lambda the anchors' smallest value) is certainly positive definite
     is skipped too: a Cholesky elimination that stays positive with a margin above
-    its rounding (:func:`_certainly_above`).  The Weyl
-    bound is loose where the matrices move along their large eigenvalues (the EKF's
-    angle-of-attack variance), which the minors see through.
+    its rounding (:func:`_certainly_above`).  The Weyl bound is loose where the
+    matrices move along their large eigenvalues (the EKF's angle-of-attack
+    variance); the elimination is not.
 
     Parameters
     ----------
@@ -116,24 +117,58 @@ def smallest_eigenvalue(S: np.ndarray, stride: int = 32) -> tuple[float, int]:
         The smallest eigenvalue (units of ``S``) and the first index where it occurs.
     """
     S = np.asarray(S, dtype=float)
-    N = S.shape[0]
+    flat = S.reshape(S.shape[0], -1)
+    return _screened_minimum(flat, np.ones(flat.shape[1]), lambda idx: S[idx], stride)
+
+
+def smallest_covariance_eigenvalue(s: np.ndarray, stride: int = 32) -> tuple[float, int]:
+    """:func:`smallest_eigenvalue` of symmetric matrices given by their unique entries.
+
+    The same value and index, without building the N matrices: the distances come
+    from the entries (an off-diagonal one counts twice in the Frobenius norm) and
+    only the anchors and the candidates are made into matrices.
+
+    Parameters
+    ----------
+    s : ndarray (N, n(n+1)/2)
+        Each row the upper triangle of a symmetric matrix, row by row (the layout
+        of :func:`covariance_to_states`, the EKF's covariance states).
+    stride : int
+        Spacing of the anchors.
+    """
+    s = np.asarray(s, dtype=float)
+    i, j = triangle(covariance_size(s.shape[1]))
+    weights = np.where(i == j, 1.0, 2.0)
+    return _screened_minimum(s, weights, lambda idx: covariance_from_states(s[idx]), stride)
+
+
+def _screened_minimum(flat, weights, matrices, stride: int) -> tuple[float, int]:
+    """The core of :func:`smallest_eigenvalue`: ``flat`` (N, k) holds each matrix's
+    entries, ``weights`` their multiplicity in the Frobenius norm, and ``matrices(idx)``
+    builds the matrices at the indices ``idx``."""
+    N = flat.shape[0]
     anchors = np.arange(0, N, stride)
-    lam_a = np.linalg.eigvalsh(S[anchors])[:, 0]
+    S_a = matrices(anchors)
+    lam_a = np.linalg.eigvalsh(S_a)[:, 0]
     # each matrix against its nearest anchor
     near = np.minimum((np.arange(N) + stride // 2) // stride, anchors.size - 1)
-    D = S - S[anchors[near]]
-    dist = np.sqrt(np.einsum("ijk,ijk->i", D, D))
+    D = flat - flat[anchors[near]]
+    dist = np.sqrt((D * D) @ weights)
     bound = lam_a[near] - dist
     best = float(lam_a.min())
     cand = np.flatnonzero(bound <= best)
-    cand = cand[~_certainly_above(S[cand], best) | (dist[cand] == 0.0)]
     # a matrix equal to its anchor (a run at rest) has the anchor's eigenvalues exactly
-    lam = lam_a[near[cand]].copy()
-    moved = dist[cand] > 0.0
-    if moved.any():
-        lam[moved] = np.linalg.eigvalsh(S[cand[moved]])[:, 0]
+    moved = cand[dist[cand] > 0.0]
+    S_m = matrices(moved)
+    keep = ~_certainly_above(S_m, best)
+    lam_m = np.linalg.eigvalsh(S_m[keep])[:, 0] if keep.any() else np.zeros(0)
+    rest = cand[dist[cand] == 0.0]
+    idx = np.concatenate([rest, moved[keep]])
+    lam = np.concatenate([lam_a[near[rest]], lam_m])
+    order = np.argsort(idx, kind="stable")
+    idx, lam = idx[order], lam[order]
     k = int(np.argmin(lam))
-    return float(lam[k]), int(cand[k])
+    return float(lam[k]), int(idx[k])
 
 
 def _certainly_above(S: np.ndarray, mu: float) -> np.ndarray:

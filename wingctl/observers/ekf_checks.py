@@ -8,7 +8,7 @@ import numpy as np
 
 from ..blocks.base import Finding
 from ..errors import CovarianceWarning, EstimateRangeWarning
-from .covariance import covariance_from_states, smallest_eigenvalue
+from .covariance import smallest_covariance_eigenvalue
 
 __all__ = ["alpha_range_check", "covariance_check"]
 
@@ -20,8 +20,7 @@ def covariance_check(view) -> list[Finding]:
     Sigma's units) and its time; a ``CovarianceWarning`` is issued if it is not > 0.
     """
     names = view.model.info["covariance"]
-    S = covariance_from_states(np.stack([view.states[c] for c in names], axis=-1))
-    value, k = smallest_eigenvalue(S)
+    value, k = smallest_covariance_eigenvalue(np.stack([view.states[c] for c in names], axis=1))
     when = float(view.t[k])
     data = {"min_covariance_eigenvalue": (value, when)}
     if value > 0.0:

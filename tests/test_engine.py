@@ -114,6 +114,26 @@ def test_a_failed_integration_is_an_error_with_its_time_span():
         wingctl.simulate(blk, t, {"w": 0.0}, {"x": 1.0})
 
 
+def test_a_diverging_state_is_an_error_at_the_time_it_passes_the_bound():
+    """x' = 40 x grows smoothly (the integrator follows it) past 1e9 times its scale 1 at
+    t = ln(1e9) / 40 = 0.518 s: the engine stops there and names the state."""
+    blk = Block(
+        define(
+            "growth",
+            inputs=[Signal("w", "1", "unused input")],
+            outputs=[Signal("y", "1", "the state")],
+            states=[Signal("x", "1", "state")],
+            params={},
+            equations=lambda v: ({"x": 40.0 * v.x.x + 0.0 * v.u.w}, {"y": v.x.x}),
+            rest=lambda inputs, outputs: [0.0],
+        )
+    )
+    t = np.linspace(0.0, 2.0, 2001)
+    with pytest.raises(SimulationError, match=r"state 'x' diverged") as info:
+        wingctl.simulate(blk, t, {"w": 0.0}, {"x": 1.0})
+    assert info.value.t_stop == pytest.approx(np.log(1e9) / 40.0, abs=1e-3)
+
+
 @settings(max_examples=80, deadline=None)
 @given(
     n=st.integers(1, 4),

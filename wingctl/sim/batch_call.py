@@ -50,17 +50,18 @@ class BatchCall:
         for i, a in enumerate((self.zend, self.X, self.Y, self.V)):
             self._buf.set_res(i, memoryview(a))
 
-    def __call__(self, z, C, pp, used: int):
-        """(z_end (n,), X (n, G used), Y, V (ny, G used)) for controls C (n_ctrl, size) of
-        which the first ``used`` groups are real (the rest padding).
+    def __call__(self, z, C, pp, used: int, X, Y, V) -> np.ndarray:
+        """Integrate the batch; return z_end (n,) and write the states (n, G used) and the
+        outputs and their validity (ny, G used) into ``X``, ``Y``, ``V``.
 
-        The results are copies: calls from several threads are serialised (the buffers
-        are shared).
+        ``C`` (n_ctrl, size) holds the controls, of which the first ``used`` groups are
+        real (the rest padding).  Calls from several threads are serialised (the
+        buffers are shared).
         """
         with self._lock:
-            return self._call(z, C, pp, used)
+            return self._call(z, C, pp, used, X, Y, V)
 
-    def _call(self, z, C, pp, used: int):
+    def _call(self, z, C, pp, used: int, X, Y, V) -> np.ndarray:
         self.z[:] = z
         self.C[:] = C.ravel(order="F")
         key = pp.tobytes()
@@ -77,9 +78,7 @@ class BatchCall:
             )
         n, ny, k = self.z.size, self.Y.size // (self.G * self.size), self.G * used
         # Fortran-ordered buffers: the used columns are their leading part
-        return (
-            self.zend[(used - 1) * n : used * n].copy(),
-            self.X[: n * k].reshape((n, k), order="F").copy(),
-            self.Y[: ny * k].reshape((ny, k), order="F").copy(),
-            self.V[: ny * k].reshape((ny, k), order="F").copy(),
-        )
+        X[...] = self.X[: n * k].reshape((n, k), order="F")
+        Y[...] = self.Y[: ny * k].reshape((ny, k), order="F")
+        V[...] = self.V[: ny * k].reshape((ny, k), order="F")
+        return self.zend[(used - 1) * n : used * n].copy()

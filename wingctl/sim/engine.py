@@ -296,8 +296,10 @@ class Simulator:
                 pad = np.zeros((shape.n_ctrl, shape.size - len(batch)))
                 pad[2 + self.nu * (G + 1) :] = 1.0  # masks set: nothing reads a sample
                 C = np.hstack([C, pad])
+            a, b = batch[0] + 1, batch[-1] + G + 1  # the batch's samples, contiguous
+            Xs = X[:, a:b]  # the scaled states first, checked, then scaled in place
             try:
-                z, Xs, Ys, Vs = shape(z, C, pp, len(batch))
+                z = shape(z, C, pp, len(batch), Xs, Y[:, a:b], V[:, a:b])
             except RuntimeError as exc:
                 end = float(t[min(batch[-1] + G, N)])
                 raise SimulationError(
@@ -307,9 +309,6 @@ class Simulator:
                     name,
                 ) from None
             calls += 1
-            a, b = batch[0] + 1, batch[-1] + G + 1  # the batch's samples, contiguous
-            n = b - a
-            Xs = Xs[:, :n]
             if not np.abs(Xs).max() < DIVERGENCE_BOUND:  # NaN fails the test too
                 bad = np.argwhere(~(np.abs(Xs) < DIVERGENCE_BOUND))
                 j, col = int(bad[0][0]), int(bad[0][1])
@@ -320,9 +319,7 @@ class Simulator:
                     float(t[a + col]),
                     name,
                 )
-            X[:, a:b] = Xs * sig[:, None]
-            Y[:, a:b] = Ys[:, :n]
-            V[:, a:b] = Vs[:, :n]
+            Xs *= sig[:, None]
         stats = {
             "groups": len(groups),
             "affine_groups": sum(g[2] for g in groups),

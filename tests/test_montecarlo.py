@@ -10,11 +10,12 @@ import wingctl
 from wingctl.cli import main
 from wingctl.disturbances import gusts
 from wingctl.errors import OperatingPointError
+from wingctl.observers.covariance import covariance_from_states
 from wingctl.studies import scenarios
 from wingctl.studies.montecarlo import METRICS, Uncertainty, montecarlo, sample, single_run
 from wingctl.studies.montecarlo import runs as mc_runs
 from wingctl.studies.montecarlo.runs import _plant, uncertain_loop
-from wingctl.system import loop_model, trim_state
+from wingctl.system import loop_model, newton, steady_state_sensitivity, trim_state
 
 
 @pytest.fixture(scope="module")
@@ -65,6 +66,47 @@ def test_unstable_resting_states_are_flagged(batch, params):
         P = r.outputs[sys.output_labels.index("P")]
         # unstable: a limit cycle between the pressure limits; stable: back to rest
         assert (np.ptp(P[-500:]) > 1e3) == grows  # Pa
+
+
+def _sigma_min(lm, x):
+    """Smallest eigenvalue of the observer's covariance in a loop state."""
+    idx = [i for i, k in enumerate(lm.system.state_labels) if k.startswith("observer_Sigma")]
+    return float(np.linalg.eigvalsh(covariance_from_states(x[idx]))[0])
+
+
+def test_the_resting_state_is_the_stabilising_one(params):
+    """Seed 0, run 14: Newton from the nominal steady state lands on the root where the
+    EKF's covariance is indefinite (the Riccati equation's other solution, an unstable
+    equilibrium no filter reaches), and the run blew up; the study finds the stable one
+    (docs/paper-notes.md N22)."""
+    n = 2 + len(Uncertainty().spread)
+    row = sample(15, Uncertainty(), params, seed=0).iloc[14][:n].to_dict()
+    b = mc_runs._batch(params)
+    p = b.param_vector(_plant(row, params))
+    u0 = [params.F_ref, 0.0, 0.0]
+    wrong = newton(b.lm, b.guess, np.asarray(u0), p)
+    assert _sigma_min(b.lm, wrong) < 0.0 and not b.stable(wrong, u0, p)
+    x, stable = b.steady_state(u0, p)
+    assert stable and _sigma_min(b.lm, x) > 0.0
+    m = single_run(row, params)
+    assert m["stable"] and m["alpha_hat_rmse"] < 0.5  # rad; the blown-up run gave NaN
+
+
+def test_steady_state_sensitivity_is_the_derivative_of_the_steady_state(params):
+    """dx*/dp from the implicit function theorem against central differences of Newton's
+    steady states, for the three parameters that move it most (step 1e-3 relative:
+    truncation ~1e-6 relative, Newton's tolerance 1e-10 on the scaled states)."""
+    b = mc_runs._batch(params)
+    lm, u = b.lm, np.array([params.F_ref, 0.0, 0.0])
+    S = steady_state_sensitivity(lm, b.guess, u) / lm.scales[:, None]  # scaled states
+    pull = np.linalg.norm(S, axis=0) * np.abs(lm.p0)
+    for k in np.argsort(pull)[-3:]:
+        h = 1e-3 * abs(lm.p0[k])
+        up, dn = lm.p0.copy(), lm.p0.copy()
+        up[k] += h
+        dn[k] -= h
+        fd = (newton(lm, b.guess, u, up) - newton(lm, b.guess, u, dn)) / (2 * h) / lm.scales
+        np.testing.assert_allclose(S[:, k], fd, rtol=1e-4, atol=1e-4 * np.abs(S[:, k]).max())
 
 
 def test_runs_that_fail_are_reported(monkeypatch, params):

@@ -20,7 +20,7 @@ from .loops import (
     open_loop,
 )
 from .parts import config, find_part, part
-from .state import default_state, newton, trim_state
+from .state import default_state, newton, steady_state_sensitivity, trim_state
 
 __all__ = [
     "BREAKS",
@@ -38,5 +38,6 @@ __all__ = [
     "observer_test_loop",
     "open_loop",
     "part",
+    "steady_state_sensitivity",
     "trim_state",
 ]

@@ -143,7 +143,7 @@ class LoopModel:
 
         ``"f"``: dx; ``"g"``: (y, y_valid); ``"jac"``: (A, B, C, D), the exact
         Jacobians of dx and y with respect to x and u; ``"signals"``: every
-        block output and input; ``"fjac"``: (dx, A).
+        block output and input; ``"fjac"``: (dx, A); ``"fpjac"``: (A, dx/dp), dense.
         """
         if kind in self._cache:
             return self._cache[kind]
@@ -163,6 +163,10 @@ class LoopModel:
         elif kind == "fjac":
             A = ca.densify(ca.jacobian(self.dx, self.x))
             fn = ca.Function("loop_fjac", args, [self.dx, A], names, ["dx", "A"])
+        elif kind == "fpjac":
+            A = ca.densify(ca.jacobian(self.dx, self.x))
+            Fp = ca.densify(ca.jacobian(self.dx, self.p))
+            fn = ca.Function("loop_fpjac", args, [A, Fp], names, ["A", "Fp"])
         elif kind == "signals":
             fn = ca.Function("loop_signals", args, [self.signals], names, ["s"])
         else:

@@ -34,7 +34,7 @@ import numpy as np
 from ..errors import OperatingPointError
 from .compose import LoopModel, loop_model
 
-__all__ = ["default_state", "loop_inputs", "newton", "trim_state"]
+__all__ = ["default_state", "loop_inputs", "newton", "steady_state_sensitivity", "trim_state"]
 
 
 def default_state(loop: ct.InterconnectedSystem) -> np.ndarray:
@@ -244,6 +244,48 @@ def trim_state(
     if not np.all(np.isfinite(x)):
         raise OperatingPointError(f"steady state of {loop.name!r} is not finite: {x}")
     return newton(lm, x, u, params)
+
+
+def steady_state_sensitivity(
+    lm: LoopModel, x: np.ndarray, u: np.ndarray, p: np.ndarray | None = None
+) -> np.ndarray:
+    """How a steady state moves with the parameters: dx*/dp = -A^-1 df/dp at (x, u, p).
+
+    The implicit function theorem on f(x*(p), u, p) = 0, with the exact Jacobians of
+    automatic differentiation; ``x + S @ (p' - p)`` is the first-order steady state
+    at the parameters p', the start Newton needs for a plant away from the nominal
+    one (the Monte Carlo study).
+
+    Parameters
+    ----------
+    lm : LoopModel
+        The loop's equations.
+    x : ndarray
+        A steady state at (u, p), in state order.
+    u : ndarray
+        The constant loop inputs.
+    p : ndarray, optional
+        The parameter vector (default the blocks' own).
+
+    Returns
+    -------
+    ndarray (nstates, nparams)
+        The sensitivity, state units per parameter unit.
+
+    Raises
+    ------
+    OperatingPointError
+        When A is singular there (the steady state does not move smoothly).
+    """
+    p = lm.p0 if p is None else np.asarray(p, float)
+    A, Fp = lm.numeric("fpjac")(x, u, np.ones(lm.m.numel()), p)
+    try:
+        return -np.linalg.solve(A, Fp)
+    except np.linalg.LinAlgError:
+        raise OperatingPointError(
+            f"the steady state of {lm.system.name!r} does not move smoothly with the "
+            "parameters there (its Jacobian is singular)"
+        ) from None
 
 
 def symbolic_jacobians(lm: LoopModel) -> ca.Function:

@@ -10,6 +10,18 @@ plant blocks' parameter slices (``BlockModel.values_for``).  Both go through
 the same steady state, integration and metrics, so they agree exactly
 (tested).
 
+A run starts from the plant's steady state at the gust's first sample, found by
+Newton on the whole loop.  A loop of a plant and an EKF has more than one: the
+observer's Riccati equation has an indefinite solution beside the stabilising
+positive definite one, and Newton from the nominal steady state lands on it for
+about 4 % of the sampled plants (88 of 2000, seed 0), which were then reported
+unstable and run from a covariance no filter reaches.  So Newton starts from the
+first-order prediction (:func:`wingctl.system.steady_state_sensitivity`), then
+from the nominal steady state, then by continuation in the parameters, and the
+first *stable* steady state found is the run's; where none is stable (a plant the
+nominal controller cannot hold), the first found, reported unstable
+(docs/paper-notes.md N22).
+
 The metrics are this study's definitions on the loop's named signals: the
 lift ``F_l`` against the reference, the estimate ``alpha_hat`` against the
 true ``alpha``, and the time the command ``P_cmd`` sits at a limit.
@@ -28,7 +40,14 @@ from ...errors import OperatingPointError, SimulationError
 from ...observers import observer
 from ...params import WingParams
 from ...sim import Simulator
-from ...system import CLOSED_LOOP_OUTPUTS, gust_loop, loop_model, newton, trim_state
+from ...system import (
+    CLOSED_LOOP_OUTPUTS,
+    gust_loop,
+    loop_model,
+    newton,
+    steady_state_sensitivity,
+    trim_state,
+)
 from ..metrics import rmse
 from .spec import SENSOR_PARAMETERS, plant_parameters
 
@@ -135,6 +154,7 @@ class _Batch:
             if bm.info.get("role") == "sensor"
         )
         self.guess = trim_state(self.loop, [params.F_ref, 0.0, 0.0], model=self.lm)
+        self._starts: dict[tuple, tuple[np.ndarray, np.ndarray]] = {}
 
     def param_vector(self, plant: WingParams, sensor: dict | None = None) -> np.ndarray:
         p = self.lm.params_for({n: self.lm.block(n).values_for(plant) for n in self.plant_blocks})
@@ -145,17 +165,47 @@ class _Batch:
                     p[a0 + a] = sensor[name]
         return p
 
-    def steady_state(self, u0, p) -> np.ndarray:
-        """The plant's true steady state, by Newton from the nominal trim; where Newton
-        fails directly, the parameters are moved from the nominal ones in steps."""
-        guess = self.guess if u0[1] == 0.0 else trim_state(self.loop, u0, model=self.lm)
-        try:
-            return newton(self.lm, guess, np.asarray(u0, float), p)
-        except OperatingPointError:
-            x = guess
+    def _start(self, u0: tuple) -> tuple[np.ndarray, np.ndarray]:
+        """The nominal steady state at the inputs u0 and its sensitivity to the
+        parameters (kept per u0: every gust of the study starts at the same)."""
+        if u0 not in self._starts:
+            x = self.guess if u0[1] == 0.0 else trim_state(self.loop, u0, model=self.lm)
+            u = np.asarray(u0, float)
+            self._starts[u0] = (x, steady_state_sensitivity(self.lm, x, u, self.lm.p0))
+        return self._starts[u0]
+
+    def steady_state(self, u0, p) -> tuple[np.ndarray, bool]:
+        """The plant's steady state and whether it is stable (module notes): Newton from
+        the first-order prediction, from the nominal steady state, then in steps from
+        the nominal parameters; the first stable one found, else the first found."""
+        x_nom, S = self._start(tuple(float(v) for v in u0))
+        u = np.asarray(u0, float)
+        lm = self.lm
+
+        def continuation():
+            x = x_nom
             for s in np.linspace(0.25, 1.0, 4):
-                x = newton(self.lm, x, np.asarray(u0, float), self.lm.p0 + s * (p - self.lm.p0))
+                x = newton(lm, x, u, lm.p0 + s * (p - lm.p0))
             return x
+
+        starts = (
+            lambda: newton(lm, x_nom + S @ (p - lm.p0), u, p),
+            lambda: newton(lm, x_nom, u, p),
+            continuation,
+        )
+        first, error = None, None
+        for start in starts:
+            try:
+                x = start()
+            except OperatingPointError as exc:
+                error = error or exc
+                continue
+            if self.stable(x, u0, p):
+                return x, True
+            first = x if first is None else first
+        if first is None:
+            raise error
+        return first, False
 
     def stable(self, x, u0, p) -> bool:
         """Whether the steady state is asymptotically stable (every eigenvalue Re < 0)."""
@@ -170,10 +220,10 @@ class _Batch:
         U = np.vstack([np.full(t.size, F_ref), alpha, np.zeros(t.size)])
         M = np.ones((self.lm.m.numel(), t.size))
         u0 = [F_ref, float(alpha[0]), 0.0]
-        x0 = self.steady_state(u0, p)
+        x0, stable = self.steady_state(u0, p)
         run = self.sim.integrate(t, U, M, x0, params=p, name=self.loop.name)
         named = dict(zip(self.loop.output_labels, run.outputs, strict=True))
-        return _metrics(t, F_ref, alpha, named, self.params, self.stable(x0, u0, p))
+        return _metrics(t, F_ref, alpha, named, self.params, stable)
 
 
 @lru_cache(maxsize=4)

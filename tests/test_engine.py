@@ -90,19 +90,24 @@ def test_affine_groups_agree_with_python_controls_own_integration(params):
     assert np.max(np.abs(fast.outputs[iF] - ref.outputs[iF])) < 1e-6
 
 
-def _blow_up() -> Block:
-    """x' = x^2: from x(0) = 1 it reaches infinity at t = 1 s."""
+def _scalar_block(name: str, rate) -> Block:
+    """A one-state block x' = rate(x) with an unused input and y = x."""
     return Block(
         define(
-            "blowup",
+            name,
             inputs=[Signal("w", "1", "unused input")],
             outputs=[Signal("y", "1", "the state")],
             states=[Signal("x", "1", "state")],
             params={},
-            equations=lambda v: ({"x": v.x.x**2 + 0.0 * v.u.w}, {"y": v.x.x}),
+            equations=lambda v: ({"x": rate(v.x.x) + 0.0 * v.u.w}, {"y": v.x.x}),
             rest=lambda inputs, outputs: [0.0],
         )
     )
+
+
+def _blow_up() -> Block:
+    """x' = x^2: from x(0) = 1 it reaches infinity at t = 1 s."""
+    return _scalar_block("blowup", lambda x: x**2)
 
 
 def test_a_failed_integration_is_an_error_with_its_time_span():
@@ -117,17 +122,7 @@ def test_a_failed_integration_is_an_error_with_its_time_span():
 def test_a_diverging_state_is_an_error_at_the_time_it_passes_the_bound():
     """x' = 40 x grows smoothly (the integrator follows it) past 1e9 times its scale 1 at
     t = ln(1e9) / 40 = 0.518 s: the engine stops there and names the state."""
-    blk = Block(
-        define(
-            "growth",
-            inputs=[Signal("w", "1", "unused input")],
-            outputs=[Signal("y", "1", "the state")],
-            states=[Signal("x", "1", "state")],
-            params={},
-            equations=lambda v: ({"x": 40.0 * v.x.x + 0.0 * v.u.w}, {"y": v.x.x}),
-            rest=lambda inputs, outputs: [0.0],
-        )
-    )
+    blk = _scalar_block("growth", lambda x: 40.0 * x)
     t = np.linspace(0.0, 2.0, 2001)
     with pytest.raises(SimulationError, match=r"state 'x' diverged") as info:
         wingctl.simulate(blk, t, {"w": 0.0}, {"x": 1.0})

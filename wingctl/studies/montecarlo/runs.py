@@ -167,11 +167,17 @@ class _Batch:
 
     def _start(self, u0: tuple) -> tuple[np.ndarray, np.ndarray]:
         """The nominal steady state at the inputs u0 and its sensitivity to the
-        parameters (kept per u0: every gust of the study starts at the same)."""
+        parameters (kept per u0: every gust of the study starts at the same); a zero
+        sensitivity where the nominal Jacobian is singular (the prediction is then the
+        nominal steady state)."""
         if u0 not in self._starts:
             x = self.guess if u0[1] == 0.0 else trim_state(self.loop, u0, model=self.lm)
             u = np.asarray(u0, float)
-            self._starts[u0] = (x, steady_state_sensitivity(self.lm, x, u, self.lm.p0))
+            try:
+                S = steady_state_sensitivity(self.lm, x, u, self.lm.p0)
+            except OperatingPointError:
+                S = np.zeros((x.size, self.lm.p0.size))
+            self._starts[u0] = (x, S)
         return self._starts[u0]
 
     def steady_state(self, u0, p) -> tuple[np.ndarray, bool]:

@@ -201,3 +201,30 @@ def test_the_shipped_tuned_example_meets_the_spec_it_claims(capsys):
     assert main(["analyse", "--config", str(path), "--json"]) == 0
     poles = json.loads(capsys.readouterr().out)["closed_loop_poles"]
     assert max(re for re, _ in poles) < 0.0
+
+
+def test_a_designs_start_is_its_own_stabilising_steady_state(params):
+    """The objective runs each design from trim_state(nominal loop, params=design): Newton
+    from the nominal rest state toward the design's Q, R and gains. It must land on the
+    design's own steady state (whose covariance is the stabilising Riccati solution), not
+    on an indefinite root as Monte Carlo plants could (docs/paper-notes.md N22)."""
+    import wingctl
+    from wingctl.design.evaluate import loop_parameters
+    from wingctl.system import loop_model, trim_state
+
+    loop = wingctl.closed_loop(params)
+    lm = loop_model(loop)
+    u = np.array([params.F_ref, 0.0, 0.0])
+    rng = np.random.default_rng(0)
+    for _ in range(8):  # Q over six decades, R over four, the gains over one
+        design = params.replace(
+            Q_diag=tuple(np.array(params.Q_diag) * 10 ** rng.uniform(-3, 3, 3)),
+            R=params.R * 10 ** rng.uniform(-2, 2),
+            kp=params.kp * 10 ** rng.uniform(-0.5, 0.5),
+            ki=params.ki * 10 ** rng.uniform(-0.5, 0.5),
+        )
+        x = trim_state(loop, u, params=loop_parameters(lm, design), model=lm)
+        own = trim_state(wingctl.closed_loop(design), u)
+        # both are Newton's fixed points to 1e-10 of max(scale, |x|) (newton's stopping
+        # rule); the indefinite root differs by O(1) of that
+        assert np.max(np.abs(x - own) / np.maximum(lm.scales, np.abs(own))) < 1e-8

@@ -9,8 +9,8 @@ is most of the source), so two libraries of two integrators compile in 2.2 s
 where four of one took 3.2 s on two cores (benchmarks/run.py, P6).  A library is
 named after the SHA-256 of its source, the compiler flags, the processor and the
 CasADi version, so an unchanged loop is compiled once per machine; a changed block
-gives new source and a new library.  Libraries are written to a temporary name and renamed,
-so concurrent processes (Monte Carlo workers) never load a half-written file.
+gives new source and a new library.  Libraries are written to a temporary name and
+renamed, so concurrent processes (Monte Carlo workers) never load a half-written file.
 
 Where no C compiler is found (or ``WINGCTL_NO_COMPILE=1``), the functions run
 in CasADi's virtual machine instead: the same numbers, several times slower.
@@ -66,6 +66,10 @@ def compiler() -> str | None:
     return shutil.which(os.environ.get("CC", "cc")) or shutil.which("gcc")
 
 
+#: /proc/cpuinfo fields that identify an instruction set (x86 and ARM names).
+_CPU_KEYS = ("vendor_id", "model name", "flags", "Features", "CPU part")
+
+
 @lru_cache(maxsize=1)
 def _processor() -> str:
     """The processor's model and instruction-set flags (a library built with
@@ -77,9 +81,6 @@ def _processor() -> str:
         return f"{platform.machine()} {platform.processor()}"
     keep = [ln for ln in text.splitlines()[:40] if ln.split(":")[0].strip() in _CPU_KEYS]
     return "\n".join(keep) or f"{platform.machine()} {platform.processor()}"
-
-
-_CPU_KEYS = ("vendor_id", "model name", "flags", "Features", "CPU part")
 
 
 def _source(functions: Sequence[ca.Function], name: str) -> str:

@@ -59,15 +59,18 @@ def test_a_failing_compiler_is_an_error_naming_the_source(tmp_path, monkeypatch)
     assert not list((tmp_path / "cache").glob("*.so"))  # nothing half-written is kept
 
 
-def test_native_code_gives_the_same_bits_as_plain_O2(tmp_path, monkeypatch):
-    """-march=native without FMA contraction changes the speed, not the numbers: the run's
-    adaptive steps would otherwise move the outputs at the solver tolerance."""
+def test_optimised_code_gives_the_same_bits_as_plain_O2(tmp_path, monkeypatch):
+    """-O3 -march=native without FMA contraction changes the speed, not the numbers: the
+    run's adaptive steps would otherwise move the outputs at the solver tolerance."""
     p = wingctl.WingParams()
     t = gusts.PAPER_GUSTS.time(0.01)[:301]
     inputs = {"F_ref": p.F_ref, "alpha": gusts.PAPER_GUSTS.alpha(t)}
     loop = wingctl.closed_loop(p)
     runs = []
-    for native in (compiler.NATIVE, ()):
+    plain = ("-O2", "-fPIC", "-shared")
+    assert compiler.FLAGS != plain
+    for flags, native in ((compiler.FLAGS, compiler.NATIVE), (plain, ())):
+        monkeypatch.setattr(compiler, "FLAGS", flags)
         monkeypatch.setattr(compiler, "NATIVE", native)
         monkeypatch.setenv("WINGCTL_CACHE", str(tmp_path / f"cache{len(native)}"))
         engine._functions.cache_clear()  # the per-process memo would hand back the first

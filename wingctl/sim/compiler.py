@@ -36,8 +36,10 @@ import casadi as ca
 __all__ = ["FLAGS", "NATIVE", "cache_dir", "compile_functions", "compiler"]
 
 #: Compiler flags: -O2 halves the run time of -O1 for twice its compile time (measured on
-#: the closed loop: 1.6 s against 0.9 s to compile, see benchmarks/run.py).
-FLAGS = ("-O2", "-fPIC", "-shared")
+#: the closed loop: 1.6 s against 0.9 s to compile, see benchmarks/run.py); -O3 takes 5 %
+#: off the integration of -O2 (the paper's gusts, 7.6 against 8.0 ms a run) for the same
+#: compile time and the same numbers: neither reorders floating-point arithmetic.
+FLAGS = ("-O3", "-fPIC", "-shared")
 
 #: Added where the compiler accepts them: code for this machine's instruction set (10 %
 #: less integration time on the paper's gusts, benchmarks/run.py), without fused

@@ -91,15 +91,15 @@ def test_affine_groups_agree_with_python_controls_own_integration(params):
 
 
 def _scalar_block(name: str, rate) -> Block:
-    """A one-state block x' = rate(x) with an unused input and y = x."""
+    """A one-state block x' = rate(x, w) with input w and y = x."""
     return Block(
         define(
             name,
-            inputs=[Signal("w", "1", "unused input")],
+            inputs=[Signal("w", "1", "input")],
             outputs=[Signal("y", "1", "the state")],
             states=[Signal("x", "1", "state")],
             params={},
-            equations=lambda v: ({"x": rate(v.x.x) + 0.0 * v.u.w}, {"y": v.x.x}),
+            equations=lambda v: ({"x": rate(v.x.x, v.u.w)}, {"y": v.x.x}),
             rest=lambda inputs, outputs: [0.0],
         )
     )
@@ -107,7 +107,7 @@ def _scalar_block(name: str, rate) -> Block:
 
 def _blow_up() -> Block:
     """x' = x^2: from x(0) = 1 it reaches infinity at t = 1 s."""
-    return _scalar_block("blowup", lambda x: x**2)
+    return _scalar_block("blowup", lambda x, w: x**2 + 0.0 * w)
 
 
 def test_a_failed_integration_is_an_error_with_its_time_span():
@@ -122,11 +122,26 @@ def test_a_failed_integration_is_an_error_with_its_time_span():
 def test_a_diverging_state_is_an_error_at_the_time_it_passes_the_bound():
     """x' = 40 x grows smoothly (the integrator follows it) past 1e9 times its scale 1 at
     t = ln(1e9) / 40 = 0.518 s: the engine stops there and names the state."""
-    blk = _scalar_block("growth", lambda x: 40.0 * x)
+    blk = _scalar_block("growth", lambda x, w: 40.0 * x + 0.0 * w)
     t = np.linspace(0.0, 2.0, 2001)
     with pytest.raises(SimulationError, match=r"state 'x' diverged") as info:
         wingctl.simulate(blk, t, {"w": 0.0}, {"x": 1.0})
     assert info.value.t_stop == pytest.approx(np.log(1e9) / 40.0, abs=1e-3)
+
+
+def test_a_state_beyond_the_bound_between_batch_ends_is_an_error_at_its_first_sample():
+    """x' = w, w = A sin(2 pi t / T) for t < T = 0.2 s, then 0: x = A T / (2 pi)
+    (1 - cos(2 pi t / T)) rises to 2e9 and falls back to 0 by t = T, passing 1e9 (the
+    bound, scale 1) at t = T / 4 = 0.05 s.  The whole excursion lies inside the first
+    batch of groups, whose last state is back below the bound: the engine stops early
+    only on a batch's last state, so the check of every sample must find it."""
+    blk = _scalar_block("spike", lambda x, w: w)
+    T, A = 0.2, 2e9 * np.pi / 0.2
+    t = np.linspace(0.0, 1.0, 1001)
+    w = np.where(t < T, A * np.sin(2.0 * np.pi * t / T), 0.0)
+    with pytest.raises(SimulationError, match=r"state 'x' diverged") as info:
+        wingctl.simulate(blk, t, {"w": w}, {"x": 0.0})
+    assert info.value.t_stop == pytest.approx(T / 4.0, abs=2e-3)
 
 
 @settings(max_examples=80, deadline=None)

@@ -14,6 +14,7 @@ from __future__ import annotations
 import math
 import numbers
 import warnings
+from functools import lru_cache
 
 import numpy as np
 
@@ -50,9 +51,13 @@ DEFAULT_P0 = np.diag([0.02**2, 0.5**2, 0.5**2])
 Q_FLOOR = 1e-6
 
 
+@lru_cache(maxsize=16)
 def triangle(n: int) -> tuple[np.ndarray, np.ndarray]:
-    """Row and column indices of the upper triangle of an n x n matrix, row by row."""
-    return np.triu_indices(n)
+    """Row and column indices of the upper triangle of an n x n matrix, row by row
+    (read-only arrays, kept per n: a run's checks ask for them at every call)."""
+    i, j = np.triu_indices(n)
+    i.flags.writeable = j.flags.writeable = False
+    return i, j
 
 
 def covariance_labels(n: int) -> list[str]:

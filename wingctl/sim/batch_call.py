@@ -28,14 +28,19 @@ class BatchCall:
         The batch function: (z, controls, parameters) -> (z_end, X, Y, V).
     size : int
         Groups per call.
-    n_ctrl, n, ny : int
-        Controls per group, states, outputs.
+    pad : ndarray (n_ctrl,)
+        The controls of a padding group (:func:`.group_function.padding_controls`),
+        which fill the columns of a call's unused groups.
+    n, ny : int
+        States, outputs.
     """
 
-    def __init__(self, G: int, batch: ca.Function, size: int, n_ctrl: int, n: int, ny: int):
+    def __init__(self, G: int, batch: ca.Function, size: int, pad: np.ndarray, n: int, ny: int):
+        n_ctrl = pad.size
         self.G, self.batch, self.size, self.n_ctrl = G, batch, size, n_ctrl
         self.z = np.zeros(n)
         self.C = np.zeros(n_ctrl * size)  # column-major: one column per group
+        self._pad = np.tile(pad, size)
         # mapaccum maps every non-accumulated input: one parameter column per group
         self.pp = np.zeros(batch.size1_in(2) * size)
         self._pp_key: bytes | None = None
@@ -54,8 +59,8 @@ class BatchCall:
         """Integrate the batch; return z_end (n,) and write the states (n, G used) and the
         outputs and their validity (ny, G used) into ``X``, ``Y``, ``V``.
 
-        ``C`` (n_ctrl, size) holds the controls, of which the first ``used`` groups are
-        real (the rest padding).  Calls from several threads are serialised (the
+        ``C`` (n_ctrl, used) holds the controls of the ``used`` <= ``size`` groups; the
+        rest of the batch is padding.  Calls from several threads are serialised (the
         buffers are shared).
         """
         with self._lock:
@@ -63,7 +68,9 @@ class BatchCall:
 
     def _call(self, z, C, pp, used: int, X, Y, V) -> np.ndarray:
         self.z[:] = z
-        self.C[:] = C.ravel(order="F")
+        k = self.n_ctrl * used
+        self.C[:k] = C.ravel(order="F")
+        self.C[k:] = self._pad[k:]
         key = pp.tobytes()
         if key != self._pp_key:
             self.pp[:] = np.tile(pp, self.size)

@@ -185,11 +185,9 @@ def run_checks(lm: LoopModel, resp, X, U_clean, M, p, evaluate=None) -> list:
     """
     t = np.asarray(resp.time, float)
     sig = _Signals(lm, resp, X, U_clean, M, p, evaluate)
-    loop_named = {}
-    for i, k in enumerate(resp.input_labels):
-        loop_named[k] = np.atleast_2d(resp.inputs)[i]
-    for i, k in enumerate(resp.output_labels):
-        loop_named.setdefault(k, np.atleast_2d(resp.outputs)[i])
+    loop_named = dict(zip(resp.input_labels, np.atleast_2d(resp.inputs), strict=True))
+    for k, row in zip(resp.output_labels, np.atleast_2d(resp.outputs), strict=True):
+        loop_named.setdefault(k, row)
     n_out = sum(len(bm.outputs) for bm in lm.blocks)
     shorts = [k.split(".", 1)[1] for k in lm.signal_names[:n_out]]
     unique = {

@@ -60,7 +60,7 @@ from ..errors import SimulationError
 from ..system.compose import LoopModel
 from .batch_call import BatchCall
 from .compiler import compile_functions
-from .group_function import MAX_STEPS, batch_function, controls_per_group
+from .group_function import MAX_STEPS, batch_function, controls_per_group, padding_controls
 from .memory import keep_heap_pad
 from .samples import (
     JUMP_TOL,
@@ -200,7 +200,12 @@ class Simulator:
         ny = int(model.y.numel())
         self._shapes = {
             key: BatchCall(
-                key[0], f, _BATCH.get(key, _BATCH_DEFAULT), self._n_ctrl(key[0]), self.n, ny
+                key[0],
+                f,
+                _BATCH.get(key, _BATCH_DEFAULT),
+                padding_controls(model, key[0]),
+                self.n,
+                ny,
             )
             for key, f in zip(keys, loaded[: len(keys)], strict=True)
         }
@@ -251,8 +256,10 @@ class Simulator:
         Raises
         ------
         SimulationError
-            The integrator failed, or a state diverged (beyond 1e9 times its typical
-            size, or not finite), with the time reached.
+            The integrator failed (with the time span of the failed call), or a
+            state diverged (beyond 1e9 times its typical size, or not finite; with
+            the first sample time where one did, the run stopping at the end of the
+            batch of groups where the last state did).
         """
         lm = self.model
         p = lm.p0 if params is None else np.asarray(params, dtype=float)
@@ -290,16 +297,11 @@ class Simulator:
             while i < len(groups) and groups[i][1:] == key and len(batch) < shape.size:
                 batch.append(groups[i][0])
                 i += 1
-            C = ctrl[key][:, used[key] : used[key] + len(batch)]
+            C = ctrl[key][:, used[key] : used[key] + len(batch)]  # the call pads the rest
             used[key] += len(batch)
-            if len(batch) < shape.size:  # padding: zero-length groups, skipped by the batch
-                pad = np.zeros((shape.n_ctrl, shape.size - len(batch)))
-                pad[2 + self.nu * (G + 1) :] = 1.0  # masks set: nothing reads a sample
-                C = np.hstack([C, pad])
             a, b = batch[0] + 1, batch[-1] + G + 1  # the batch's samples, contiguous
-            Xs = X[:, a:b]  # the scaled states first, checked, then scaled in place
-            try:
-                z = shape(z, C, pp, len(batch), Xs, Y[:, a:b], V[:, a:b])
+            try:  # the scaled states, checked and scaled in place after the loop
+                z = shape(z, C, pp, len(batch), X[:, a:b], Y[:, a:b], V[:, a:b])
             except RuntimeError as exc:
                 end = float(t[min(batch[-1] + G, N)])
                 raise SimulationError(
@@ -309,17 +311,21 @@ class Simulator:
                     name,
                 ) from None
             calls += 1
-            if not np.abs(Xs).max() < DIVERGENCE_BOUND:  # NaN fails the test too
-                bad = np.argwhere(~(np.abs(Xs) < DIVERGENCE_BOUND))
-                j, col = int(bad[0][0]), int(bad[0][1])
-                labels = list(state_labels) if state_labels is not None else None
-                raise SimulationError(
-                    f"state {labels[j] if labels else j!r} diverged (beyond "
-                    f"{DIVERGENCE_BOUND:g} times its typical size {sig[j]:g}, or not finite)",
-                    float(t[a + col]),
-                    name,
-                )
-            Xs *= sig[:, None]
+            if not np.abs(z).max() < DIVERGENCE_BOUND:  # NaN fails the test too
+                break  # the check of every sample below names the first
+        Xs = X[:, 1:b]  # the samples integrated, scaled
+        if not (Xs.max() < DIVERGENCE_BOUND and Xs.min() > -DIVERGENCE_BOUND):
+            bad = ~(np.abs(Xs) < DIVERGENCE_BOUND)
+            col = int(np.flatnonzero(bad.any(axis=0))[0])
+            j = int(np.flatnonzero(bad[:, col])[0])
+            labels = list(state_labels) if state_labels is not None else None
+            raise SimulationError(
+                f"state {labels[j] if labels else j!r} diverged (beyond "
+                f"{DIVERGENCE_BOUND:g} times its typical size {sig[j]:g}, or not finite)",
+                float(t[1 + col]),
+                name,
+            )
+        Xs *= sig[:, None]
         stats = {
             "groups": len(groups),
             "affine_groups": sum(g[2] for g in groups),

@@ -16,10 +16,11 @@ the state and costs neither integration nor outputs.
 from __future__ import annotations
 
 import casadi as ca
+import numpy as np
 
 from ..system.compose import LoopModel
 
-__all__ = ["MAX_STEPS", "batch_function", "controls_per_group"]
+__all__ = ["MAX_STEPS", "batch_function", "controls_per_group", "padding_controls"]
 
 #: Steps allowed within one sample interval before the integration counts as failed: a
 #: healthy run takes a few (the solver steps over many samples at once), a run stuck at
@@ -31,6 +32,15 @@ def controls_per_group(model: LoopModel, G: int) -> int:
     """Controls of one group of G intervals (module notes)."""
     nu, nm = int(model.u.numel()), int(model.m.numel())
     return 2 + nu * (G + 1) + nm * (G + 1)
+
+
+def padding_controls(model: LoopModel, G: int) -> np.ndarray:
+    """The controls of a padding group of G intervals: h = 0 (the batch skips it) and every
+    mask set, so that nothing would read a sample."""
+    nu = int(model.u.numel())
+    c = np.zeros(controls_per_group(model, G))
+    c[2 + nu * (G + 1) :] = 1.0
+    return c
 
 
 def _head(v, k: int):

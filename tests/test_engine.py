@@ -19,7 +19,9 @@ from wingctl.observers.covariance import (
     smallest_eigenvalue,
 )
 from wingctl.params import STEP_TEST
+from wingctl.sim import Simulator
 from wingctl.sim.samples import AFFINE_TOL, affine_kinks, sample_groups
+from wingctl.system import loop_model
 
 
 def _tile(groups, N):
@@ -201,9 +203,6 @@ def test_the_screening_certifies_only_matrices_above_the_shift(n, seed, gap):
 
 def test_loops_of_one_structure_share_compiled_functions_but_not_results(params):
     """The per-process memo keys on the equations, not the parameter values (run-time)."""
-    from wingctl.sim import Simulator
-    from wingctl.system import loop_model
-
     stiff = params.replace(E_w=1.3 * params.E_w)
     a, b = (Simulator(loop_model(wingctl.closed_loop(p))) for p in (params, stiff))
     assert a._signals is b._signals  # one compiled library for both
@@ -217,3 +216,39 @@ def test_loops_of_one_structure_share_compiled_functions_but_not_results(params)
     # the loop holds the lift, so the curvature ends alike; a stiffer tail needs more pressure
     P = [r.states[list(r.state_labels).index("actuator_P")][-1] for r in runs]
     assert P[1] > P[0] + 1e3  # Pa
+
+
+def _one_block_loop(blk: Block) -> ct.InterconnectedSystem:
+    return ct.interconnect(
+        [blk], inputs=["w"], outputs=["y"], states=list(blk.state_labels), name=blk.name
+    )
+
+
+def test_a_simulator_runs_at_its_own_tolerance_and_refuses_another():
+    """A Simulator is compiled for its rtol: simulate without rtol uses it (before, a
+    simulator of rtol 1e-8 silently gave way to a new one at the default 1e-6), and a
+    different rtol or solver asked with it is an error, not a hidden recompilation."""
+    blk = _scalar_block("decay", lambda x, w: -50.0 * x + w)
+    loop = _one_block_loop(blk)
+    t = np.linspace(0.0, 1.0, 101)
+    inputs = {"w": np.sin(20.0 * t)}
+    sim = Simulator(loop_model(loop), rtol=1e-9)
+    own = wingctl.simulate(loop, t, inputs, {"x": 1.0}, simulator=sim)
+    fresh = wingctl.simulate(loop, t, inputs, {"x": 1.0}, rtol=1e-9)
+    coarse = wingctl.simulate(loop, t, inputs, {"x": 1.0}, rtol=1e-4)
+    np.testing.assert_array_equal(own.outputs, fresh.outputs)
+    assert np.max(np.abs(own.outputs - coarse.outputs)) > 0.0
+    with pytest.raises(ValueError, match=r"simulator runs solver='rosenbrock' at rtol=1e-09"):
+        wingctl.simulate(loop, t, inputs, {"x": 1.0}, rtol=1e-6, simulator=sim)
+    with pytest.raises(ValueError, match=r"solver='scipy'"):
+        wingctl.simulate(loop, t, inputs, {"x": 1.0}, solver="scipy", simulator=sim)
+
+
+def test_a_simulator_of_another_loop_is_an_error():
+    """The simulator's equations run with the system's labels: another loop's would give
+    wrong numbers under the right names."""
+    sim = Simulator(loop_model(_one_block_loop(_scalar_block("a", lambda x, w: -x + w))))
+    other = _one_block_loop(_scalar_block("b", lambda x, w: -x + w))
+    t = np.linspace(0.0, 1.0, 11)
+    with pytest.raises(ValueError, match=r"simulator was built for another loop \(blocks \['a'\]"):
+        wingctl.simulate(other, t, {"w": 0.0}, {"x": 1.0}, simulator=sim)

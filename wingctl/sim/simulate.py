@@ -145,8 +145,8 @@ def simulate(
     inputs: Any = None,
     initial_state: Any = 0.0,
     *,
-    solver: str = "rosenbrock",
-    rtol: float = 1e-6,
+    solver: str | None = None,
+    rtol: float | None = None,
     atol: float | np.ndarray | None = None,
     t_eval=None,
     params: np.ndarray | None = None,
@@ -175,14 +175,15 @@ def simulate(
         defaults: zero, the observer's covariance at P0); or ``"trim"``: the loop's
         steady state for the first input sample, sensor noise excluded
         (:func:`wingctl.system.trim_state`).
-    solver : {"rosenbrock", "cvodes", "scipy"}
+    solver : {"rosenbrock", "cvodes", "scipy"}, optional
         ``"rosenbrock"`` (default): the compiled path, CasADi's Rosenbrock method on
         the input grid (:mod:`wingctl.sim.engine`); ``"cvodes"``: the same with
         SUNDIALS CVODES; ``"scipy"``: ``ct.input_output_response`` with
-        ``solve_ivp(method=method)``.
-    rtol : float
+        ``solve_ivp(method=method)``.  With ``simulator``, the default is the
+        simulator's own.
+    rtol : float, optional
         Relative tolerance (default 1e-6: the lift is then accurate to about
-        1e-6 N).
+        1e-6 N; with ``simulator``, the simulator's own).
     atol : float or array, optional
         Absolute tolerance; default ``rtol`` times each state's typical size
         (:func:`state_scales`).  On the compiled path it sets the state scaling.
@@ -193,7 +194,9 @@ def simulate(
         The loop's parameter vector (:meth:`wingctl.system.LoopModel.params_for`),
         to change blocks' parameters without rebuilding the loop (compiled path).
     simulator : Simulator, optional
-        A compiled loop to reuse across runs (``Simulator(loop_model(loop))``).
+        A compiled loop to reuse across runs (``Simulator(loop_model(loop))``).  It
+        runs with its own solver and rtol: asking for others is a ValueError, as is
+        a simulator of another loop (other blocks or signal counts).
     method : str
         ``solve_ivp`` method for ``solver="scipy"``.
     **solve_ivp_kwargs
@@ -252,6 +255,42 @@ def simulate(
         )
 
 
+def _simulator_options(simulator: Simulator, solver, rtol) -> tuple[str, float]:
+    """The solver and rtol of a run on ``simulator``: its own; others asked are an error
+    (a simulator is compiled for them: a silent new one would cost a compilation and
+    hide which tolerance ran)."""
+    want = (
+        simulator.solver if solver is None else solver,
+        simulator.rtol if rtol is None else rtol,
+    )
+    if want != (simulator.solver, simulator.rtol):
+        raise ValueError(
+            f"simulator runs solver={simulator.solver!r} at rtol={simulator.rtol:g}, but "
+            f"solver={want[0]!r}, rtol={want[1]!r} was asked: omit solver and rtol to use "
+            "the simulator's, or build a Simulator for them"
+        )
+    return want
+
+
+def _check_simulator_loop(simulator: Simulator, system) -> None:
+    """ValueError unless ``simulator`` was built for a loop of the same blocks and signal
+    counts as ``system``."""
+    lm = simulator.model
+    have = (
+        [s.name for s in getattr(system, "syslist", [system])],
+        system.nstates,
+        system.ninputs,
+        system.noutputs,
+    )
+    built = (list(lm.names), lm.nstates, int(lm.u.numel()), int(lm.y.numel()))
+    if have != built:
+        raise ValueError(
+            f"simulator was built for another loop (blocks {built[0]}, {built[1]} states, "
+            f"{built[2]} inputs, {built[3]} outputs), not {system.name!r} (blocks "
+            f"{have[0]}, {have[1]} states, {have[2]} inputs, {have[3]} outputs)"
+        )
+
+
 def _simulate(
     system,
     t,
@@ -269,10 +308,16 @@ def _simulate(
     t = np.asarray(t, dtype=float)
     if t.ndim != 1 or t.size < 2 or np.any(np.diff(t) <= 0.0) or not np.all(np.isfinite(t)):
         raise SignalError("t must be a 1-D array of at least two strictly increasing times")
+    if simulator is not None:
+        solver, rtol = _simulator_options(simulator, solver, rtol)
+    solver = "rosenbrock" if solver is None else solver
+    rtol = 1e-6 if rtol is None else rtol
     if solver not in ("rosenbrock", "cvodes", "scipy"):
         raise ValueError(f"solver must be 'rosenbrock', 'cvodes' or 'scipy', got {solver!r}")
     system = _as_loop(system)
     ours = _is_wingctl_loop(system)
+    if simulator is not None:
+        _check_simulator_loop(simulator, system)
     lm = (simulator.model if simulator is not None else loop_model(system)) if ours else None
     U = _input_array(system, t, inputs)
     droppable = lm.droppable if lm is not None else []
@@ -301,7 +346,7 @@ def _simulate(
     scales = (
         lm.scales if atol is None else np.broadcast_to(np.asarray(atol, float) / rtol, x0.shape)
     )
-    if simulator is None or simulator.rtol != rtol or simulator.solver != solver:
+    if simulator is None:
         simulator = Simulator(lm, rtol=rtol, solver=solver)
     grid, Ug, Mg = t, U_clean, M
     if t_out is not None:

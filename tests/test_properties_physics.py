@@ -170,9 +170,10 @@ def test_lift_inversion_is_exact_on_the_fit(F, alpha, F_theta, F_alpha, F_0):
     p = PAPER.replace(F_theta=F_theta, F_alpha=F_alpha, F_0=F_0)
     th = lift_inverse(F, alpha, p)
     size = abs(F) + abs(F_alpha * alpha) + abs(F_0)
-    assert lift_force(th, alpha, p) == pytest.approx(F, abs=4e-16 * size)  # a few ulps
+    # a few ulps; subnormal values round absolutely (their spacing is 5e-324: F_0 = 5e-324
+    # with F = alpha = 0 gives a lift of one subnormal step)
+    assert lift_force(th, alpha, p) == pytest.approx(F, abs=4e-16 * size + 1e-300)
     ref = wingctl.lift_inversion(p)
-    # a few ulps; subnormal values round absolutely (their spacing is 5e-324)
     assert float(ref.output(0.0, [], [F, alpha])[0]) == pytest.approx(
         th, abs=4e-16 * size + 1e-300
     )

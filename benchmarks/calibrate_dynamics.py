@@ -7,7 +7,7 @@ e-skin of scale 0.93 and no bias, so that d, tau_p and the e-skin's scale are th
 three free parameters, for both ways of taking the sensitivities:
 
 - ``ad``: the variational equations (wingctl.sim.sensitivity), integrated with the
-  state by the compiled Rosenbrock path;
+  state by the compiled path (RODAS4 in C);
 - ``fd``: central differences on the compiled path (two runs per parameter).
 
 "cold" runs in a fresh process with an empty compile cache (the C code of the

@@ -2,7 +2,7 @@
 
 Run ``python benchmarks/hydro.py [--repeat N] [--json PATH]`` (``benchmarks/run.py``
 prints its first row as P9).  Each row times ``wingctl.simulate`` on the compiled
-path (CasADi's Rosenbrock method as C; the loop is built and compiled once before,
+path (RODAS4 in C; the loop is built and compiled once before,
 with its ``Simulator``), for the same loop with the quasi-steady and with the
 unsteady wing (``WingParams.hydro``), and their ratio: wall-clock medians of
 ``--repeat`` runs after a warm-up, the two loops timed in turn with one BLAS thread

@@ -12,8 +12,9 @@ interpolated between the same samples, the same initial state, and tolerances rt
 max_step = the sample spacing.  Like most hand-written models it lets LSODA
 difference its own Jacobian.
 
-Columns: the compiled path (``wingctl.simulate``, CasADi's Rosenbrock method as C),
-the same groups integrated by SUNDIALS CVODES through CasADi (``solver="cvodes"``),
+Columns: the compiled path (``wingctl.simulate``, RODAS4 in C on the loop's generated
+right-hand side), the same groups integrated by CasADi's own Rosenbrock method as C
+(``solver="rosenbrock"``) and by SUNDIALS CVODES through CasADi (``solver="cvodes"``),
 python-control's own ``ct.input_output_response`` on the same loop (one run, on the
 shorter scenarios), and the baseline; the ratio baseline / compiled; each path's
 largest error in F_l (N) and alpha_hat (rad) against a converged solution (the
@@ -275,19 +276,24 @@ def time_scenarios(repeat: int, quick: bool, with_scipy: bool = True) -> list[di
         atol = 1e-6 * state_scales(loop)
         lm = loop_model(loop)
         sim = Simulator(lm)
+        casadi_row = Simulator(lm, solver="rosenbrock")
         cvodes = Simulator(lm, solver="cvodes")
 
         def compiled(loop=loop, t=t, inputs=inputs, x0=xinit, sim=sim):
             return wingctl.simulate(loop, t, inputs, x0, simulator=sim)
 
+        def rosenbrock(loop=loop, t=t, inputs=inputs, x0=xinit, sim=casadi_row):
+            return wingctl.simulate(loop, t, inputs, x0, simulator=sim)
+
         def sundials(loop=loop, t=t, inputs=inputs, x0=xinit, sim=cvodes):
-            return wingctl.simulate(loop, t, inputs, x0, solver="cvodes", simulator=sim)
+            return wingctl.simulate(loop, t, inputs, x0, simulator=sim)
 
         def base(p=p, t=t, U=U, xinit=xinit, kind=kind, atol=atol):
             return baseline(p, t, U, xinit, kind == "closed", atol)
 
         rep = max(1, repeat)
-        (tc, rc), (tv, rv), (tb, (Fb, ab)) = _interleaved_medians([compiled, sundials, base], rep)
+        timed = _interleaved_medians([compiled, rosenbrock, sundials, base], rep)
+        (tc, rc), (tr, rr), (tv, rv), (tb, (Fb, ab)) = timed
         ts, rs = None, None
         if with_scipy and t[-1] <= 21.0:
             t0 = time.perf_counter()
@@ -302,15 +308,18 @@ def time_scenarios(repeat: int, quick: bool, with_scipy: bool = True) -> list[di
         row = {
             "scenario": name,
             "compiled_s": tc,
+            "rosenbrock_s": tr,
             "cvodes_s": tv,
             "scipy_s": ts,
             "baseline_s": tb,
             "speedup": tb / tc,
             "err_compiled_F_l": err(rc.outputs[iF], ref.outputs[iF]),
+            "err_rosenbrock_F_l": err(rr.outputs[iF], ref.outputs[iF]),
             "err_cvodes_F_l": err(rv.outputs[iF], ref.outputs[iF]),
             "err_baseline_F_l": err(Fb, ref.outputs[iF]),
             "err_scipy_F_l": None if rs is None else err(rs.outputs[iF], ref.outputs[iF]),
             "err_compiled_alpha_hat": err(rc.outputs[ia], ref.outputs[ia]),
+            "err_rosenbrock_alpha_hat": err(rr.outputs[ia], ref.outputs[ia]),
             "err_cvodes_alpha_hat": err(rv.outputs[ia], ref.outputs[ia]),
             "err_baseline_alpha_hat": err(ab, ref.outputs[ia]),
             "err_scipy_alpha_hat": None if rs is None else err(rs.outputs[ia], ref.outputs[ia]),
@@ -345,13 +354,15 @@ def _e(v):
 
 
 def print_row(r):
-    keys = ("compiled_s", "cvodes_s", "scipy_s", "baseline_s")
+    keys = ("compiled_s", "rosenbrock_s", "cvodes_s", "scipy_s", "baseline_s")
     errs = (
         "err_baseline_F_l",
         "err_scipy_F_l",
         "err_cvodes_F_l",
+        "err_rosenbrock_F_l",
         "err_compiled_F_l",
         "err_baseline_alpha_hat",
+        "err_rosenbrock_alpha_hat",
         "err_compiled_alpha_hat",
     )
     print(
@@ -365,8 +376,9 @@ def print_row(r):
 
 
 HEADER = (
-    f"{'scenario':<30}{'compiled':>9}{'cvodes':>9}{'scipy':>9}{'baseline':>9}{'b/comp':>8} "
-    f"{'F_l err: base':>14}{'scipy':>9}{'cvodes':>9}{'comp':>9}{'a_hat: base':>12}{'comp':>9}"
+    f"{'scenario':<30}{'compiled':>9}{'casadi':>9}{'cvodes':>9}{'scipy':>9}{'baseline':>9}"
+    f"{'b/comp':>8} {'F_l err: base':>14}{'scipy':>9}{'cvodes':>9}{'casadi':>9}{'comp':>9}"
+    f"{'a_hat: base':>12}{'casadi':>9}{'comp':>9}"
 )
 
 

@@ -7,9 +7,10 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from scalar_blocks import one_block_loop, scalar_block
 
 import wingctl
-from wingctl.blocks import Block, Signal, define
+from wingctl.blocks import Block
 from wingctl.disturbances import gusts
 from wingctl.errors import SimulationError
 from wingctl.observers.covariance import (
@@ -92,24 +93,9 @@ def test_affine_groups_agree_with_python_controls_own_integration(params):
     assert np.max(np.abs(fast.outputs[iF] - ref.outputs[iF])) < 1e-6
 
 
-def _scalar_block(name: str, rate) -> Block:
-    """A one-state block x' = rate(x, w) with input w and y = x."""
-    return Block(
-        define(
-            name,
-            inputs=[Signal("w", "1", "input")],
-            outputs=[Signal("y", "1", "the state")],
-            states=[Signal("x", "1", "state")],
-            params={},
-            equations=lambda v: ({"x": rate(v.x.x, v.u.w)}, {"y": v.x.x}),
-            rest=lambda inputs, outputs: [0.0],
-        )
-    )
-
-
 def _blow_up() -> Block:
     """x' = x^2: from x(0) = 1 it reaches infinity at t = 1 s."""
-    return _scalar_block("blowup", lambda x, w: x**2 + 0.0 * w)
+    return scalar_block("blowup", lambda x, w: x**2 + 0.0 * w)
 
 
 def test_a_failed_integration_is_an_error_with_its_time_span():
@@ -124,7 +110,7 @@ def test_a_failed_integration_is_an_error_with_its_time_span():
 def test_a_diverging_state_is_an_error_at_the_time_it_passes_the_bound():
     """x' = 40 x grows smoothly (the integrator follows it) past 1e9 times its scale 1 at
     t = ln(1e9) / 40 = 0.518 s: the engine stops there and names the state."""
-    blk = _scalar_block("growth", lambda x, w: 40.0 * x + 0.0 * w)
+    blk = scalar_block("growth", lambda x, w: 40.0 * x + 0.0 * w)
     t = np.linspace(0.0, 2.0, 2001)
     with pytest.raises(SimulationError, match=r"state 'x' diverged") as info:
         wingctl.simulate(blk, t, {"w": 0.0}, {"x": 1.0})
@@ -137,7 +123,7 @@ def test_a_state_beyond_the_bound_between_batch_ends_is_an_error_at_its_first_sa
     bound, scale 1) at t = T / 4 = 0.05 s.  The whole excursion lies inside the first
     batch of groups, whose last state is back below the bound: the engine stops early
     only on a batch's last state, so the check of every sample must find it."""
-    blk = _scalar_block("spike", lambda x, w: w)
+    blk = scalar_block("spike", lambda x, w: w)
     T, A = 0.2, 2e9 * np.pi / 0.2
     t = np.linspace(0.0, 1.0, 1001)
     w = np.where(t < T, A * np.sin(2.0 * np.pi * t / T), 0.0)
@@ -218,18 +204,12 @@ def test_loops_of_one_structure_share_compiled_functions_but_not_results(params)
     assert P[1] > P[0] + 1e3  # Pa
 
 
-def _one_block_loop(blk: Block) -> ct.InterconnectedSystem:
-    return ct.interconnect(
-        [blk], inputs=["w"], outputs=["y"], states=list(blk.state_labels), name=blk.name
-    )
-
-
 def test_a_simulator_runs_at_its_own_tolerance_and_refuses_another():
     """A Simulator is compiled for its rtol: simulate without rtol uses it (before, a
     simulator of rtol 1e-8 silently gave way to a new one at the default 1e-6), and a
     different rtol or solver asked with it is an error, not a hidden recompilation."""
-    blk = _scalar_block("decay", lambda x, w: -50.0 * x + w)
-    loop = _one_block_loop(blk)
+    blk = scalar_block("decay", lambda x, w: -50.0 * x + w)
+    loop = one_block_loop(blk)
     t = np.linspace(0.0, 1.0, 101)
     inputs = {"w": np.sin(20.0 * t)}
     sim = Simulator(loop_model(loop), rtol=1e-9)
@@ -238,7 +218,7 @@ def test_a_simulator_runs_at_its_own_tolerance_and_refuses_another():
     coarse = wingctl.simulate(loop, t, inputs, {"x": 1.0}, rtol=1e-4)
     np.testing.assert_array_equal(own.outputs, fresh.outputs)
     assert np.max(np.abs(own.outputs - coarse.outputs)) > 0.0
-    with pytest.raises(ValueError, match=r"simulator runs solver='rosenbrock' at rtol=1e-09"):
+    with pytest.raises(ValueError, match=rf"simulator runs solver='{sim.solver}' at rtol=1e-09"):
         wingctl.simulate(loop, t, inputs, {"x": 1.0}, rtol=1e-6, simulator=sim)
     with pytest.raises(ValueError, match=r"solver='scipy'"):
         wingctl.simulate(loop, t, inputs, {"x": 1.0}, solver="scipy", simulator=sim)
@@ -247,8 +227,8 @@ def test_a_simulator_runs_at_its_own_tolerance_and_refuses_another():
 def test_a_simulator_of_another_loop_is_an_error():
     """The simulator's equations run with the system's labels: another loop's would give
     wrong numbers under the right names."""
-    sim = Simulator(loop_model(_one_block_loop(_scalar_block("a", lambda x, w: -x + w))))
-    other = _one_block_loop(_scalar_block("b", lambda x, w: -x + w))
+    sim = Simulator(loop_model(one_block_loop(scalar_block("a", lambda x, w: -x + w))))
+    other = one_block_loop(scalar_block("b", lambda x, w: -x + w))
     t = np.linspace(0.0, 1.0, 11)
     with pytest.raises(ValueError, match=r"simulator was built for another loop \(blocks \['a'\]"):
         wingctl.simulate(other, t, {"w": 0.0}, {"x": 1.0}, simulator=sim)

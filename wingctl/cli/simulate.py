@@ -12,6 +12,10 @@ from .options import OPTIONS, SEED_MAX, add_numeric, interval
 from .outputs import add_force, add_input, add_output
 from .sampling import add_sampling, describe, sampling_from
 
+#: The simulation paths, the default first: wingctl.sim.engine.SOLVERS and "scipy" (kept
+#: literal here: importing the engine would slow ``--help``; a test holds them equal).
+SOLVER_CHOICES = ("rodas4", "rosenbrock", "cvodes", "scipy")
+
 COLUMNS = ("t", "alpha", "alpha_hat", "theta", "theta_ref", "P", "P_cmd", "F_l")
 #: SI unit of each output column.
 UNITS = {
@@ -83,10 +87,11 @@ def register(sub) -> None:
     add_numeric(p, "--seed", default_text="a fresh random seed, recorded in the output")
     p.add_argument(
         "--solver",
-        choices=("rosenbrock", "cvodes", "scipy"),
-        default="rosenbrock",
-        help="rosenbrock (default): the compiled path, CasADi's Rosenbrock method; cvodes: "
-        "the same with SUNDIALS CVODES; scipy: python-control's input_output_response (LSODA)",
+        choices=SOLVER_CHOICES,
+        default=SOLVER_CHOICES[0],
+        help="rodas4 (default): the compiled path, RODAS4 in C; rosenbrock: the same with "
+        "CasADi's Rosenbrock method; cvodes: with SUNDIALS CVODES; scipy: python-control's "
+        "input_output_response (LSODA)",
     )
     add_config(p)
     add_hydro(p)

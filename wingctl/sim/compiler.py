@@ -28,12 +28,13 @@ import shutil
 import subprocess
 import tempfile
 from collections.abc import Sequence
+from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
 
 import casadi as ca
 
-__all__ = ["FLAGS", "NATIVE", "cache_dir", "compile_functions", "compiler"]
+__all__ = ["FLAGS", "NATIVE", "CUnit", "cache_dir", "compile_functions", "compiler"]
 
 #: Compiler flags: -O2 halves the run time of -O1 for twice its compile time (measured on
 #: the closed loop: 1.6 s against 0.9 s to compile, see benchmarks/run.py); -O3 takes 5 %
@@ -85,13 +86,38 @@ def _processor() -> str:
     return "\n".join(keep) or f"{platform.machine()} {platform.processor()}"
 
 
-def _source(functions: Sequence[ca.Function], name: str) -> str:
+@dataclass(frozen=True)
+class CUnit:
+    """A library of its own: CasADi functions generated as C, followed by hand-written C
+    (``code``) that calls them and exports the functions ``exports`` with CasADi's
+    external-function interface (e.g. :mod:`.rodas`'s integrator)."""
+
+    functions: tuple[ca.Function, ...]
+    code: str
+    exports: tuple[str, ...]
+
+
+#: Put before every generated source: C99's fmax and fmin inline.  GCC calls libm's for
+#: them (their NaN rule has no x86 instruction), and the calls in the right-hand side
+#: took a third of RODAS4's integration time on the paper's gusts.  The values are those
+#: of CasADi's virtual machine bit for bit: the larger (smaller) argument, the first of
+#: two equal ones, the other one where one is NaN.  (Libm's differ at most in the sign
+#: of a zero from two equal zeros; the paper's scenarios give the same bits with both.)
+PROLOGUE = """#include <math.h>
+static inline double wg_fmax(double a, double b) { return (a >= b || b != b) ? a : b; }
+static inline double wg_fmin(double a, double b) { return (a <= b || b != b) ? a : b; }
+#define fmax wg_fmax
+#define fmin wg_fmin
+"""
+
+
+def _source(functions: Sequence[ca.Function], name: str, code: str = "") -> str:
     cg = ca.CodeGenerator(f"{name}.c", {"with_header": False})
     for f in functions:
         cg.add(f)
     with tempfile.TemporaryDirectory() as d:
         cg.generate(d + os.sep)
-        return (Path(d) / f"{name}.c").read_text()
+        return PROLOGUE + (Path(d) / f"{name}.c").read_text() + code
 
 
 def _partition(n: int, parts: int) -> list[list[int]]:
@@ -106,13 +132,13 @@ def _start(cmd: list[str]) -> subprocess.Popen:
 
 
 def compile_functions(
-    functions: Sequence[ca.Function], name: str = "wingctl"
+    functions: Sequence[ca.Function], name: str = "wingctl", units: Sequence[CUnit] = ()
 ) -> tuple[list[ca.Function], bool]:
     """The functions compiled to C (cached), or the originals when no compiler exists.
 
-    The functions are shared out among one library per core (module notes), and the
-    missing libraries are compiled in parallel, so a cold start costs the longest
-    compile, not their sum.
+    The functions are shared out among one library per core (module notes), each unit
+    is a library of its own, and the missing libraries are compiled in parallel, so a
+    cold start costs the longest compile, not their sum.
 
     Parameters
     ----------
@@ -120,11 +146,15 @@ def compile_functions(
         Functions with distinct names.
     name : str
         Stem of the generated files.
+    units : sequence of CUnit
+        Hand-written C with the functions it calls (compiled only: without a compiler
+        they are not returned).
 
     Returns
     -------
     (list of casadi.Function, bool)
-        The loaded functions in the same order, and whether they are compiled.
+        The loaded functions in the same order, then each unit's exports, and whether
+        they are compiled (without a compiler: ``functions`` alone, False).
 
     Raises
     ------
@@ -135,13 +165,15 @@ def compile_functions(
     cc = compiler()
     if cc is None:
         return list(functions), False
-    groups = _partition(len(functions), os.cpu_count() or 1)
+    groups = _partition(len(functions), os.cpu_count() or 1) if functions else []
+    plans = [([functions[i] for i in group], "", None) for group in groups]
+    plans += [(list(u.functions), u.code, u.exports) for u in units]
     libs, jobs = [], []
     with tempfile.TemporaryDirectory(dir=cache_dir()) as d:
-        for group in groups:
-            members = [functions[i] for i in group]
-            stem = f"{name}_{'_'.join(f.name() for f in members)}"[:120]
-            src = _source(members, stem)
+        for members, code, exports in plans:
+            names = exports if exports is not None else [f.name() for f in members]
+            stem = f"{name}_{'_'.join(names)}"[:120]
+            src = _source(members, stem, code)
             key = hashlib.sha256(
                 "\n".join([src, cc, *FLAGS, *NATIVE, _processor(), ca.__version__]).encode()
             ).hexdigest()[:24]
@@ -163,7 +195,9 @@ def compile_functions(
                 raise RuntimeError(f"the C compiler failed on {out.stem}.c: {err[-2000:]}")
             os.replace(out, lib)
     loaded: list[ca.Function | None] = [None] * len(functions)
-    for group, lib in zip(groups, libs, strict=True):
+    for group, lib in zip(groups, libs[: len(groups)], strict=True):
         for i in group:
             loaded[i] = ca.external(functions[i].name(), str(lib))
+    for u, lib in zip(units, libs[len(groups) :], strict=True):
+        loaded += [ca.external(e, str(lib)) for e in u.exports]
     return loaded, True

@@ -19,17 +19,23 @@ of input samples:
   Around a jump the run is integrated one interval per group, so every step ends
   on the jump sample and no step straddles it: the solver restarts there and
   the jump costs no accuracy.  The masks are therefore constant within a group.
-- The integrator is CasADi's ``rosenbrock`` (an 8-stage, stiffly accurate,
-  L-stable Rosenbrock-Wanner method of order 5 with an embedded order-4 error
-  estimate; a one-step method restarts at a jump for free).  Chosen by
-  measurement over SUNDIALS CVODES through CasADi, which ``solver="cvodes"``
-  still offers: on the paper's scenarios CVODES needed 2.6x the steps at 5x the
-  error with restarts at the group boundaries, and its per-sample restarts on
-  e-skin noise cost 5x the time (benchmarks/run.py, docs/architecture.md).
-- The group function and a chained batch of them (``mapaccum``) are generated
-  as C and compiled once per loop structure (:mod:`.compiler`); the block
-  parameters and the state scaling are run-time arguments, so one compiled
-  loop serves every parameter set (Monte Carlo) and tolerance scaling.
+- The integrator is RODAS4 (:mod:`.rodas`: a 6-stage, stiffly accurate, L-stable
+  Rosenbrock method of order 4 with an embedded order-3 error estimate, in C with
+  a dense LU; a one-step method restarts at a jump for free) calling the loop's
+  generated right-hand side and Jacobian.  ``solver="rosenbrock"`` runs CasADi's
+  own 8-stage Rosenbrock method of order 5 instead: at the same tolerance the two
+  are alike in accuracy on the paper's scenarios (within 3x either way, all below
+  the scipy baseline's error) and it is 1.0 to 1.4 times slower, most of its step
+  going to a sparse QR and eight solves (benchmarks/run.py).  SUNDIALS CVODES
+  through CasADi (``solver="cvodes"``) needed 2.6x the steps at 5x the error with
+  restarts at the group boundaries, and its per-sample restarts on e-skin noise
+  cost 5x the time (docs/architecture.md).
+- A batch function integrates a chain of groups in one call; it is C compiled
+  once per loop structure (:mod:`.compiler`): RODAS4 with the loop's generated
+  right-hand side (:mod:`.rodas`), or CasADi's integrator chained by
+  ``mapaccum`` (:mod:`.group_function`).  The block parameters and the state
+  scaling are run-time arguments, so one compiled loop serves every parameter
+  set (Monte Carlo) and tolerance scaling.
 
 The first Simulator of a process asks glibc to keep 16 MiB of freed heap
 (:mod:`.memory`): without it a 60 s run spends a third of its time faulting in
@@ -59,9 +65,10 @@ import numpy as np
 from ..errors import SimulationError
 from ..system.compose import LoopModel
 from .batch_call import BatchCall
-from .compiler import compile_functions
+from .compiler import compile_functions, compiler
 from .group_function import MAX_STEPS, batch_function, controls_per_group, padding_controls
 from .memory import keep_heap_pad
+from .rodas import rodas_unit
 from .samples import (
     JUMP_TOL,
     affine_kinks,
@@ -71,7 +78,22 @@ from .samples import (
     sample_groups,
 )
 
-__all__ = ["JUMP_TOL", "MAX_STEPS", "Simulator", "Trajectory", "jump_samples", "masks_of"]
+__all__ = [
+    "DEFAULT_SOLVER",
+    "JUMP_TOL",
+    "MAX_STEPS",
+    "SOLVERS",
+    "Simulator",
+    "Trajectory",
+    "jump_samples",
+    "masks_of",
+]
+
+#: The integrators of the compiled path (module notes), the default first.
+SOLVERS = ("rodas4", "rosenbrock", "cvodes")
+
+#: The default integrator.
+DEFAULT_SOLVER = SOLVERS[0]
 
 #: Groups integrated by one call of a compiled batch function (per shape: size, affine).
 _BATCH = {(1, False): 64, (256, True): 2}
@@ -136,14 +158,21 @@ def _functions(req: _Request) -> tuple[list[ca.Function], bool]:
     that builds many loops of one structure, e.g. a report's 43, generates the C once per
     process; the disk cache already spares the compiler)."""
     model, req.model = req.model, None  # the memo keeps the key, not the first loop
+    sizes = [_BATCH.get(key, _BATCH_DEFAULT) for key in req.keys]
+    signals = model.function("signals").map("signals_batch", "serial", _EVAL_BATCH, [3], [])
+    solver = req.solver
+    if solver == "rodas4":
+        if req.compile and compiler() is not None:
+            unit = rodas_unit(model, req.keys, sizes, req.rtol)
+            fns, compiled = compile_functions([signals], "wingctl_loop", [unit])
+            return fns[1:] + fns[:1], compiled
+        solver = "rosenbrock"  # no C compiler: CasADi's, in its virtual machine
     fns = [
-        batch_function(
-            model, G, affine, req.rtol, req.solver, _BATCH.get((G, affine), _BATCH_DEFAULT)
-        )
-        for G, affine in req.keys
+        batch_function(model, G, affine, req.rtol, solver, size)
+        for (G, affine), size in zip(req.keys, sizes, strict=True)
     ]
-    fns.append(model.function("signals").map("signals_batch", "serial", _EVAL_BATCH, [3], []))
-    if req.compile and req.solver == "rosenbrock":
+    fns.append(signals)
+    if req.compile and solver == "rosenbrock":
         return compile_functions(fns, "wingctl_loop")
     return fns, False
 
@@ -157,9 +186,10 @@ class Simulator:
         The loop's composed equations.
     rtol : float
         Relative tolerance (and absolute tolerance on the scaled states).
-    solver : {"rosenbrock", "cvodes"}
-        The CasADi integrator (module notes); ``cvodes`` runs in CasADi's virtual
-        machine (SUNDIALS cannot be generated as C).
+    solver : {"rodas4", "rosenbrock", "cvodes"}
+        The integrator (module notes).  ``cvodes`` runs in CasADi's virtual machine
+        (SUNDIALS cannot be generated as C); ``rodas4`` exists only as C, and
+        without a C compiler runs as ``rosenbrock`` in the virtual machine.
     group : int
         Intervals per group where the inputs are smooth.
     compile : bool
@@ -177,12 +207,13 @@ class Simulator:
         model: LoopModel,
         *,
         rtol: float = 1e-6,
-        solver: str = "rosenbrock",
+        solver: str = DEFAULT_SOLVER,
         group: int = 16,
         compile: bool = True,
     ) -> None:
-        if solver not in ("rosenbrock", "cvodes"):
-            raise ValueError(f"solver must be 'rosenbrock' or 'cvodes', got {solver!r}")
+        if solver not in SOLVERS:
+            names = ", ".join(map(repr, SOLVERS))
+            raise ValueError(f"solver must be one of {names}, got {solver!r}")
         if not (math.isfinite(rtol) and 1e-14 <= rtol <= 1e-2):
             raise ValueError(f"rtol = {rtol!r} is outside its valid range [1e-14, 1e-2]")
         if isinstance(group, bool) or not isinstance(group, int) or not 1 <= group <= 256:

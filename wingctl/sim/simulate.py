@@ -22,7 +22,7 @@ from ..errors import SignalError, SimulationError
 from ..system.compose import LoopModel, loop_model
 from ..system.state import default_state, trim_state
 from .checks import check_inputs, run_checks
-from .engine import Simulator, interval_masks, masks_of
+from .engine import DEFAULT_SOLVER, SOLVERS, Simulator, interval_masks, masks_of
 from .response import (
     Response,
     attach_findings,
@@ -175,10 +175,11 @@ def simulate(
         defaults: zero, the observer's covariance at P0); or ``"trim"``: the loop's
         steady state for the first input sample, sensor noise excluded
         (:func:`wingctl.system.trim_state`).
-    solver : {"rosenbrock", "cvodes", "scipy"}, optional
-        ``"rosenbrock"`` (default): the compiled path, CasADi's Rosenbrock method on
-        the input grid (:mod:`wingctl.sim.engine`); ``"cvodes"``: the same with
-        SUNDIALS CVODES; ``"scipy"``: ``ct.input_output_response`` with
+    solver : {"rodas4", "rosenbrock", "cvodes", "scipy"}, optional
+        ``"rodas4"`` (default): the compiled path, RODAS4 in C on the input grid
+        (:mod:`wingctl.sim.engine`, :mod:`wingctl.sim.rodas`); ``"rosenbrock"``: the
+        same with CasADi's 8-stage Rosenbrock method; ``"cvodes"``: with SUNDIALS
+        CVODES; ``"scipy"``: ``ct.input_output_response`` with
         ``solve_ivp(method=method)``.  With ``simulator``, the default is the
         simulator's own.
     rtol : float, optional
@@ -310,10 +311,11 @@ def _simulate(
         raise SignalError("t must be a 1-D array of at least two strictly increasing times")
     if simulator is not None:
         solver, rtol = _simulator_options(simulator, solver, rtol)
-    solver = "rosenbrock" if solver is None else solver
+    solver = DEFAULT_SOLVER if solver is None else solver
     rtol = 1e-6 if rtol is None else rtol
-    if solver not in ("rosenbrock", "cvodes", "scipy"):
-        raise ValueError(f"solver must be 'rosenbrock', 'cvodes' or 'scipy', got {solver!r}")
+    if solver not in (*SOLVERS, "scipy"):
+        names = ", ".join(map(repr, (*SOLVERS, "scipy")))
+        raise ValueError(f"solver must be one of {names}, got {solver!r}")
     system = _as_loop(system)
     ours = _is_wingctl_loop(system)
     if simulator is not None:

@@ -29,6 +29,7 @@ from ..model.statics import (
 from ..observers.covariance import covariance_from_states
 from ..params import OBSERVER_TEST, STEP_TEST, ObserverTestSpec, StepSpec, WingParams
 from ..sim import simulate
+from ..sim.engine import DEFAULT_SOLVER
 from ..system import (
     closed_loop,
     config,
@@ -97,7 +98,7 @@ def observer_test(
     params: WingParams | None = None,
     spec: ObserverTestSpec = OBSERVER_TEST,
     dt: float = 0.01,
-    solver: str = "rosenbrock",
+    solver: str = DEFAULT_SOLVER,
     **observer_kw,
 ) -> Run:
     """The paper's EKF test: pressure and alpha steps, wrong initial estimate.
@@ -180,7 +181,7 @@ def steps(
     spec: StepSpec = STEP_TEST,
     dt: float = 0.01,
     F_ref: float | None = None,
-    solver: str = "rosenbrock",
+    solver: str = DEFAULT_SOLVER,
     observer: str = "default",
 ) -> Run:
     """The paper's +-5 deg alpha steps at F_ref, controlled and at constant pressure.
@@ -229,7 +230,7 @@ def gust_study(
     family: GustFamily = PAPER_GUSTS,
     dt: float = 0.01,
     F_ref: float | None = None,
-    solver: str = "rosenbrock",
+    solver: str = DEFAULT_SOLVER,
     observer: str = "default",
 ) -> Run:
     """Lift through a train of 1-cosine gusts, controlled and at constant pressure.
@@ -281,7 +282,7 @@ def gust_sensitivity(
     family: GustFamily = PAPER_GUSTS,
     dt: float = 0.02,
     F_ref: float | None = None,
-    solver: str = "rosenbrock",
+    solver: str = DEFAULT_SOLVER,
 ) -> dict[str, np.ndarray]:
     """Both lift RMSEs and their ratio over gust amplitude and duration.
 

@@ -127,8 +127,10 @@ def test_no_uncertainty_reproduces_the_gust_study(params):
     df = montecarlo(1, uncertainty=spec, workers=1, progress=False)
     fam = gusts.PAPER_GUSTS.replace(amplitude=0.15, duration=2.0)
     run = scenarios.gust_study(params, fam, dt=0.02)
-    # the Monte Carlo's Newton steady state equals the closed-form trim to ~1e-10
-    assert df["lift_rmse"].iloc[0] == pytest.approx(run.metrics["rmse_controlled"], abs=1e-9)
+    # the Monte Carlo's Newton steady state equals the closed-form trim to ~1e-10; the runs
+    # differ by their tolerances (rtol 1e-5 against the study's 1e-6): the Monte Carlo's
+    # metrics are within 2e-5 relative of converged ones (measured, runs._RTOL)
+    assert df["lift_rmse"].iloc[0] == pytest.approx(run.metrics["rmse_controlled"], rel=2e-5)
     assert df["saturation_time"].iloc[0] == pytest.approx(run.metrics["saturation_time"])
     assert bool(df["stable"].iloc[0])
 

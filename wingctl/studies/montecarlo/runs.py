@@ -66,7 +66,11 @@ METRICS = (
     "saturation_time",
 )
 
-_RTOL = 1e-6
+#: The runs' tolerance (RODAS4, the compiled default).  Measured on 300 rows of seed 0
+#: against runs at rtol 1e-9: every metric within 2e-5 relative, as CasADi's Rosenbrock
+#: at 1e-6 was before (1.9e-5), at 62 % of its time; the statistics' own sampling error
+#: is about 1 %.
+_RTOL = 1e-5
 
 #: Roles of the blocks that belong to the real wing (they take the sampled parameters).
 PLANT_ROLES = ("actuator", "plant", "sensor")

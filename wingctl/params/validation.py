@@ -6,6 +6,8 @@ import dataclasses
 import math
 import numbers
 from dataclasses import field
+from functools import lru_cache
+from types import SimpleNamespace
 from typing import Any
 
 import numpy as np
@@ -144,6 +146,15 @@ def check_consistency(p) -> None:
             f"P_hold = {p.P_hold!r} Pa is outside the pressure range "
             f"[P_min, P_max] = [{p.P_min:g}, {p.P_max:g}] Pa"
         )
+    _check_polynomials(p.h_poly, p.I_t_poly, p.P_min, p.P_max)
+
+
+@lru_cache(maxsize=64)
+def _check_polynomials(h_poly: tuple, I_t_poly: tuple, P_min: float, P_max: float) -> None:
+    """The polynomial checks of :func:`check_consistency` (kept per argument set: a Monte
+    Carlo builds thousands of wings that share their polynomials; a failed check raises
+    every time, nothing is kept of it)."""
+    p = SimpleNamespace(h_poly=h_poly, I_t_poly=I_t_poly, P_min=P_min, P_max=P_max)
     s = np.linspace(0.0, 1.0, 201)
     if np.any(np.polyval(p.h_poly, s) <= 0.0):
         raise ParameterError(

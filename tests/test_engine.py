@@ -21,7 +21,7 @@ from wingctl.observers.covariance import (
 )
 from wingctl.params import STEP_TEST
 from wingctl.sim import Simulator
-from wingctl.sim.samples import AFFINE_TOL, affine_kinks, sample_groups
+from wingctl.sim.samples import AFFINE_TOL, affine_kinks, batch_calls, sample_groups
 from wingctl.system import loop_model
 
 
@@ -59,6 +59,43 @@ def test_groups_end_at_jumps_whatever_the_input():
     _tile(groups, N)
     edges = {s for s, _, _ in groups} | {N}
     assert {300, 301, 650} <= edges  # the solver restarts at every jump
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    N=st.integers(1, 1500),
+    seed=st.integers(0, 2**31 - 1),
+    p_jump=st.sampled_from([0.0, 0.002, 0.05, 0.9]),
+    p_kink=st.sampled_from([0.0, 0.002, 0.05, 0.9]),
+)
+def test_groups_are_greedy_the_largest_that_fits_from_left_to_right(N, seed, p_jump, p_kink):
+    """The grouping's rule, checked group by group: the groups tile the run, none crosses
+    a jump, an affine group holds no kink, and each group is the largest allowed at its
+    start (an affine one first, else the largest piecewise shape that fits its run)."""
+    rng = np.random.default_rng(seed)
+    jump, kink = rng.random((2, N + 1)) < np.array([[p_jump], [p_kink]])
+    jump[[0, N]] = kink[[0, N]] = False
+    groups = sample_groups(jump, (1, 4, 16), kink, (64, 256))
+    _tile(groups, N)
+    cuts = [0, *np.flatnonzero(jump[1:N]) + 1, N]
+    for start, size, affine in groups:
+        end = cuts[int(np.searchsorted(cuts, start, side="right"))]
+        assert start + size <= end  # within its run
+
+        fits = [start + G <= end and not kink[start + 1 : start + G].any() for G in (64, 256)]
+        if affine:
+            assert fits[(64, 256).index(size)] and not (size == 64 and fits[1])
+        else:
+            assert not any(fits)
+            assert size == max(G for G in (1, 4, 16) if start + G <= end)
+
+
+def test_a_call_takes_consecutive_groups_of_one_shape_up_to_its_batch_size():
+    a, b = (16, False), (256, True)
+    keys = [a, a, a, b, b, b, a]
+    assert batch_calls(keys, {a: 2, b: 2}) == [(0, 2), (2, 3), (3, 5), (5, 6), (6, 7)]
+    assert batch_calls(keys, {a: 64, b: 1}) == [(0, 3), (3, 4), (4, 5), (5, 6), (6, 7)]
+    assert batch_calls([], {a: 2}) == []
 
 
 def test_a_rounded_ramp_is_affine_and_a_bent_one_is_not():

@@ -72,6 +72,7 @@ from .rodas import rodas_unit
 from .samples import (
     JUMP_TOL,
     affine_kinks,
+    batch_calls,
     interval_masks,
     jump_samples,
     masks_of,
@@ -311,28 +312,26 @@ class Simulator:
         groups = sample_groups(jump_samples(t, U, Mi), pw, affine_kinks(U), af)
         z = np.asarray(x0, dtype=float) / sig
         # every group's controls, one array per shape, built at once (a column per group)
+        keys = [g[1:] for g in groups]
+        first = np.fromiter((g[0] for g in groups), int, len(groups))
         starts: dict[tuple[int, bool], list[int]] = {}
-        for g in groups:
-            starts.setdefault(g[1:], []).append(g[0])
+        for k, key in enumerate(keys):
+            starts.setdefault(key, []).append(k)
         ctrl = {
-            key: self._controls(t, U, Mi, M, ks, self._shapes[key]) for key, ks in starts.items()
+            key: self._controls(t, U, Mi, M, first[ks], self._shapes[key])
+            for key, ks in starts.items()
         }
         used = dict.fromkeys(starts, 0)
         calls = 0
-        i = 0
-        while i < len(groups):
-            key = groups[i][1:]
-            G = key[0]
-            shape = self._shapes[key]
-            batch = []
-            while i < len(groups) and groups[i][1:] == key and len(batch) < shape.size:
-                batch.append(groups[i][0])
-                i += 1
-            C = ctrl[key][:, used[key] : used[key] + len(batch)]  # the call pads the rest
-            used[key] += len(batch)
-            a, b = batch[0] + 1, batch[-1] + G + 1  # the batch's samples, contiguous
+        for i, j in batch_calls(keys, {key: s.size for key, s in self._shapes.items()}):
+            key = keys[i]
+            G, shape, n = key[0], self._shapes[key], j - i
+            C = ctrl[key][:, used[key] : used[key] + n]  # the call pads the rest
+            used[key] += n
+            a, b = int(first[i]) + 1, int(first[j - 1]) + G + 1  # the batch's samples
+            batch = (int(first[i]), int(first[j - 1]))
             try:  # the scaled states, checked and scaled in place after the loop
-                z = shape(z, C, pp, len(batch), X[:, a:b], Y[:, a:b], V[:, a:b])
+                z = shape(z, C, pp, n, X[:, a:b], Y[:, a:b], V[:, a:b])
             except RuntimeError as exc:
                 end = float(t[min(batch[-1] + G, N)])
                 raise SimulationError(

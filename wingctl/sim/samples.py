@@ -16,6 +16,8 @@ piecewise-linear groups of 16, 4 and 1 intervals.
 
 from __future__ import annotations
 
+from itertools import pairwise
+
 import numpy as np
 
 from ..system.compose import LoopModel
@@ -24,6 +26,7 @@ __all__ = [
     "AFFINE_TOL",
     "JUMP_TOL",
     "affine_kinks",
+    "batch_calls",
     "interval_masks",
     "jump_samples",
     "masks_of",
@@ -110,26 +113,43 @@ def sample_groups(
     """
     N = jump.size - 1
     cuts = np.r_[0, np.flatnonzero(jump[1:N]) + 1, N]
-    # kinks before each sample: a group [k, k + G] is affine if none lies in k+1..k+G-1
-    ck = np.r_[0, np.cumsum(kink)] if kink is not None and affine else None
     pw = sorted(shapes, reverse=True)
-    af = sorted(affine, reverse=True)
+    # where each affine size may start: it fits in its run and no kink lies inside it
+    fits: list[tuple[int, list[bool]]] = []
+    if kink is not None and affine:
+        ck = np.r_[0, np.cumsum(kink)]  # kinks before each sample
+        k = np.arange(N)
+        end = cuts[np.searchsorted(cuts, k, side="right")]  # the end of k's run
+        for G in sorted(affine, reverse=True):
+            ok = k + G <= end
+            top = np.minimum(k + G, N)
+            ok &= ck[top] - ck[np.minimum(k + 1, N)] == 0
+            fits.append((G, ok.tolist()))
     out = []
     for start, end in zip(cuts[:-1].tolist(), cuts[1:].tolist(), strict=True):
         k = start
         while k < end:
-            size = (
-                next(
-                    (G for G in af if k + G <= end and ck[k + G] - ck[k + 1] == 0),
-                    None,
-                )
-                if ck is not None
-                else None
-            )
-            if size is not None:
-                out.append((k, size, True))
+            for G, ok in fits:
+                if ok[k]:
+                    out.append((k, G, True))
+                    k += G
+                    break
             else:
                 size = next(G for G in pw if k + G <= end)
                 out.append((k, size, False))
-            k += size
+                k += size
+    return out
+
+
+def batch_calls(keys: list, size: dict) -> list[tuple[int, int]]:
+    """The engine's calls for the groups of a run: (first group, end group), each a
+    stretch of consecutive groups of one shape (``keys[k]`` = (size, affine) of group k),
+    at most ``size[shape]`` of them."""
+    if not keys:
+        return []
+    edges = [0, *(k for k in range(1, len(keys)) if keys[k] != keys[k - 1]), len(keys)]
+    out = []
+    for a, b in pairwise(edges):
+        step = size[keys[a]]
+        out += [(i, min(i + step, b)) for i in range(a, b, step)]
     return out

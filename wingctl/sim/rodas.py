@@ -15,6 +15,13 @@ interface, so the engine loads and calls them like the generated ones.
 
 There is no virtual-machine version: without a C compiler the engine runs CasADi's
 ``rosenbrock`` in its virtual machine instead (other numbers, within the tolerance).
+
+A limit shared with CasADi's method, and larger here: the samples inside a step come
+from the dense output (order 3 here, 4 there), whose error the step control does not
+see.  Where a stiff state follows a curved input quasi-statically, e.g. x' = -1e5 x +
+w(t) with w a sampled sine, that error (1e-5 of x) does not shrink with rtol: a step
+spans many samples because the end point is accurate.  On the paper's loops the samples
+meet the tolerance (benchmarks/run.py measures every sample against a converged run).
 """
 
 from __future__ import annotations

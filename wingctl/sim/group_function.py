@@ -20,7 +20,13 @@ import numpy as np
 
 from ..system.compose import LoopModel
 
-__all__ = ["MAX_STEPS", "batch_function", "controls_per_group", "padding_controls"]
+__all__ = [
+    "MAX_STEPS",
+    "batch_function",
+    "controls_per_group",
+    "padding_controls",
+    "scaled_rhs",
+]
 
 #: Steps allowed within one sample interval before the integration counts as failed: a
 #: healthy run takes a few (the solver steps over many samples at once), a run stuck at
@@ -46,6 +52,17 @@ def padding_controls(model: LoopModel, G: int) -> np.ndarray:
 def _head(v, k: int):
     """The first k entries of a column (CasADi slices a 1 x 1 column to 1 x 0 for k = 0)."""
     return v[:k] if k else type(v)(0, 1)
+
+
+def scaled_rhs(model: LoopModel, z, u, m, pp, h):
+    """The loop's right-hand side in the integrators' variables: h f(sig z, u, m, p) / sig,
+    for the scaled state z, the time tau in sample intervals of h seconds and
+    pp = [p; sig] (the block parameters, then the state scales)."""
+    npar = int(model.p.numel())
+    sig, p = pp[npar:], _head(pp, npar)
+    lm = model
+    f = ca.substitute(lm.dx, ca.vertcat(lm.x, lm.u, lm.m, lm.p), ca.vertcat(sig * z, u, m, p))
+    return h * f / sig
 
 
 def batch_function(
@@ -89,9 +106,7 @@ def batch_function(
         u = ca.SX.zeros(nu)
         for k in range(G):
             u = u + (j == k) * (U[:, k] + fr * (U[:, k + 1] - U[:, k]))
-    sig, p = pp[npar:], _head(pp, npar)
-    f = ca.substitute(lm.dx, ca.vertcat(lm.x, lm.u, lm.m, lm.p), ca.vertcat(sig * z, u, m, p))
-    dae = {"x": z, "t": tau, "p": ca.vertcat(c, pp), "ode": h * f / sig}
+    dae = {"x": z, "t": tau, "p": ca.vertcat(c, pp), "ode": scaled_rhs(lm, z, u, m, pp, h)}
     opts = {"reltol": rtol, "abstol": rtol}
     if solver == "rosenbrock":
         # the first step of a group spans four samples: CasADi's default guess starts at

@@ -32,7 +32,7 @@ import casadi as ca
 
 from ..system.compose import LoopModel
 from .compiler import CUnit
-from .group_function import MAX_STEPS, _head, controls_per_group
+from .group_function import MAX_STEPS, controls_per_group, scaled_rhs
 
 __all__ = ["MAX_STEP_RATE", "rodas_unit"]
 
@@ -50,9 +50,7 @@ def _functions(lm: LoopModel, pre: str) -> list[ca.Function]:
     n, nu, nm, npar = lm.nstates, int(lm.u.numel()), int(lm.m.numel()), int(lm.p.numel())
     z, u, du = ca.SX.sym("z", n), ca.SX.sym("u", nu), ca.SX.sym("du", nu)
     m, pp, h = ca.SX.sym("m", nm), ca.SX.sym("pp", npar + n), ca.SX.sym("h")
-    sig, p = pp[npar:], _head(pp, npar)
-    f = ca.substitute(lm.dx, ca.vertcat(lm.x, lm.u, lm.m, lm.p), ca.vertcat(sig * z, u, m, p))
-    F = h * f / sig
+    F = scaled_rhs(lm, z, u, m, pp, h)
     J = ca.densify(ca.jacobian(F, z))
     Ft = ca.densify(ca.jtimes(F, u, du))
     y = ca.densify(lm.y)

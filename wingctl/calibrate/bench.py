@@ -21,10 +21,10 @@ per parameter) or from the variational equations (``"ad"``:
 :mod:`wingctl.sim.sensitivity`, CasADi AD, integrated with the state).  The two
 agree to 1e-6 of the largest sensitivity (tested).  Measured on 60 s at 100 Hz
 with three free parameters (benchmarks/calibrate_dynamics.py, docs/paper-notes.md
-C8): "ad" is 15 % faster once compiled (0.31 s against 0.36 s a fit) but its
-sensitivity model costs 2.2 s more to compile on first use (3.8 s against
-1.6 s), once per machine and per number of free parameters; "fd" wins for
-fewer than about 40 fits per machine, so it is the default.  Parameters enter the
+C8): once compiled a fit costs the same either way (0.30 s "ad", 0.29 s "fd"),
+but the sensitivity model of "ad" costs 1.3 s more to compile on first use (2.5 s
+against 1.2 s), once per machine and per number of free parameters, so "fd" is
+the default.  Parameters enter the
 loop's parameter vector through ``values_for``, plain numpy arithmetic, whose
 derivative is taken by central differences of relative step 1e-6 (exact for
 the linear maps of d, tau_p, g and b).

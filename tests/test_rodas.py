@@ -10,6 +10,7 @@ from scalar_blocks import one_block_loop, scalar_block
 
 import wingctl
 from wingctl.disturbances import gusts
+from wingctl.errors import SimulationError
 from wingctl.sim import Simulator
 from wingctl.sim.compiler import compile_functions
 from wingctl.system import loop_model
@@ -84,7 +85,8 @@ def test_it_converges_to_casadis_rosenbrock_on_the_closed_loop():
 
 def test_without_compiling_it_runs_casadis_method_in_the_virtual_machine():
     """RODAS4 exists only as C: a simulator that may not compile runs CasADi's Rosenbrock
-    in its virtual machine, and says so; both meet the tolerance on a closed form."""
+    in its virtual machine, and says so (also in a failure's message); both meet the
+    tolerance on a closed form."""
     blk = scalar_block("ramp", lambda x, w: -50.0 * x + w)
     loop = one_block_loop(blk)
     t = np.linspace(0.0, 1.0, 101)
@@ -93,8 +95,15 @@ def test_without_compiling_it_runs_casadis_method_in_the_virtual_machine():
     for compile_ in (True, False):
         sim = Simulator(loop_model(loop), solver="rodas4", compile=compile_)
         assert sim.compiled is compile_
+        assert sim.method == ("rodas4" if compile_ else "rosenbrock (rodas4 needs a C compiler)")
         r = wingctl.simulate(loop, t, {"w": w}, {"x": 1.0}, simulator=sim)
         assert np.max(np.abs(np.asarray(r.outputs).ravel() - exact)) < 1e-5
+    blow_up = one_block_loop(scalar_block("blowup", lambda x, w: x**2 + 0.0 * w))
+    sim = Simulator(loop_model(blow_up), solver="rodas4", compile=False)
+    with pytest.raises(SimulationError, match=r"the rosenbrock \(rodas4 needs a C compiler\)"):
+        wingctl.simulate(
+            blow_up, np.linspace(0.0, 2.0, 201), {"w": 0.0}, {"x": 1.0}, simulator=sim
+        )
 
 
 def test_the_compiled_fmax_and_fmin_are_libms_bit_for_bit(tmp_path, monkeypatch):

@@ -201,6 +201,8 @@ class Simulator:
     ----------
     compiled : bool
         Whether the integration runs as compiled C.
+    method : str
+        The integrator that runs (``rosenbrock`` for ``rodas4`` without a compiler).
     """
 
     def __init__(
@@ -229,6 +231,8 @@ class Simulator:
         shapes = sorted({1, max(1, group // 4), group})
         keys = [(G, False) for G in shapes] + [(G, True) for G in _AFFINE if G > group]
         loaded, self.compiled = _functions(_Request(model, self.rtol, solver, keys, compile))
+        fallback = solver == "rodas4" and not self.compiled
+        self.method = "rosenbrock (rodas4 needs a C compiler)" if fallback else solver
         ny = int(model.y.numel())
         self._shapes = {
             key: BatchCall(
@@ -335,7 +339,7 @@ class Simulator:
             except RuntimeError as exc:
                 end = float(t[min(batch[-1] + G, N)])
                 raise SimulationError(
-                    f"the {self.solver} integrator failed between t = {t[batch[0]]:.6g} and "
+                    f"the {self.method} integrator failed between t = {t[batch[0]]:.6g} and "
                     f"{end:.6g} s ({str(exc).splitlines()[-1][:200]})",
                     float(t[batch[0]]),
                     name,

@@ -332,16 +332,15 @@ class Simulator:
             G, shape, n = key[0], self._shapes[key], j - i
             C = ctrl[key][:, used[key] : used[key] + n]  # the call pads the rest
             used[key] += n
-            a, b = int(first[i]) + 1, int(first[j - 1]) + G + 1  # the batch's samples
-            batch = (int(first[i]), int(first[j - 1]))
+            lo, hi = int(first[i]), int(first[j - 1]) + G  # the batch's intervals
+            a, b = lo + 1, hi + 1  # its samples
             try:  # the scaled states, checked and scaled in place after the loop
                 z = shape(z, C, pp, n, X[:, a:b], Y[:, a:b], V[:, a:b])
             except RuntimeError as exc:
-                end = float(t[min(batch[-1] + G, N)])
                 raise SimulationError(
-                    f"the {self.method} integrator failed between t = {t[batch[0]]:.6g} and "
-                    f"{end:.6g} s ({str(exc).splitlines()[-1][:200]})",
-                    float(t[batch[0]]),
+                    f"the {self.method} integrator failed between t = {t[lo]:.6g} and "
+                    f"{float(t[min(hi, N)]):.6g} s ({str(exc).splitlines()[-1][:200]})",
+                    float(t[lo]),
                     name,
                 ) from None
             calls += 1

@@ -10,7 +10,7 @@ from wingctl.observers.covariance import (
     covariance_from_states,
     covariance_to_states,
 )
-from wingctl.observers.ekf import steady_covariance
+from wingctl.observers.ekf import FALLBACK_COVARIANCE_SCALE, steady_covariance
 
 
 def _linear(obs, z, P):
@@ -140,3 +140,45 @@ def test_observer_alone_converges_on_a_constant_alpha(params):
     r = wingctl.simulate(obs, t, {"theta_meas": th, "P": 4e4}, {"theta_hat": th})
     assert r.outputs[2, -1] == pytest.approx(0.15, abs=1e-5)
     assert acceleration(th, 0.0, 4e4, 0.15, wing_constants(params)) == pytest.approx(0.0, abs=1e-9)
+
+
+def test_covariance_scales_make_the_steady_covariance_a_correlation_matrix():
+    # Sigma_ij in units of sqrt(S_ii S_jj), S the steady covariance of the wing at rest
+    # (P = 0, alpha = 0): S becomes a correlation matrix (unit diagonal, |entries| <= 1
+    # by Cauchy-Schwarz), whatever the states' units
+    p = wingctl.WingParams()
+    obs = wingctl.observer(p)
+    scale = dict(zip(obs.model.state_names, obs.model.scales, strict=True))
+    S = steady_covariance(p, float(wingctl.equilibrium_theta(0.0, 0.0, p)), 0.0, 0.0)
+    C = np.array(
+        [[S[i, j] / scale[f"Sigma_{min(i, j)}{max(i, j)}"] for j in range(3)] for i in range(3)]
+    )
+    np.testing.assert_allclose(np.diag(C), 1.0, rtol=1e-9)
+    assert np.all(np.abs(C) <= 1.0)
+    assert np.linalg.eigvalsh(C).min() > 0.0
+    # the steady covariance hardly depends on the operating point: at the paper's trim
+    # its standard deviations are within 5 % of the reference's
+    tp = wingctl.trim(0.2, 0.0, p)
+    S1 = steady_covariance(p, tp.theta, tp.P, 0.0)
+    np.testing.assert_allclose(np.sqrt(np.diag(S1) / np.diag(S)), 1.0, atol=0.05)
+    # an observer of seven states (the wing in water) scales its covariance alike
+    big = wingctl.observer(p, hydro="unsteady").model
+    sc = dict(zip(big.state_names, big.scales, strict=True))
+    n = big.info["process"].size
+    for i in range(n):
+        for j in range(i, n):
+            assert sc[f"Sigma_{i}{j}"] ** 2 == pytest.approx(
+                sc[f"Sigma_{i}{i}"] * sc[f"Sigma_{j}{j}"], rel=1e-12
+            )
+            assert 0.0 < sc[f"Sigma_{i}{j}"] < np.inf
+
+
+def test_covariance_scales_fall_back_without_a_steady_covariance():
+    # Q = 0 unfloored: the CARE's solution is 0, no scale can come from it
+    obs = wingctl.observer(Q=np.zeros(3), q_floor=0.0)
+    sc = obs.model.scales[3:]
+    np.testing.assert_array_equal(sc, FALLBACK_COVARIANCE_SCALE)
+    # floored, the scales follow the (small) steady covariance
+    with pytest.warns(wingctl.errors.CovarianceWarning):
+        floored = wingctl.observer(Q=np.zeros(3))
+    assert 1e-8 < floored.model.scales[3] < 1e-6

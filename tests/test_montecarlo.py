@@ -94,14 +94,16 @@ def test_the_resting_state_is_the_stabilising_one(params):
 
 def test_steady_state_sensitivity_is_the_derivative_of_the_steady_state(params):
     """dx*/dp from the implicit function theorem against central differences of Newton's
-    steady states, for the three parameters that move it most (step 1e-3 relative:
-    truncation ~1e-6 relative, Newton's tolerance 1e-10 on the scaled states)."""
+    steady states, for the three parameters that move it most (step 1e-5 relative: the
+    steady state is curved enough in one of them that 1e-3 left a truncation error of
+    0.5 %, and 1e-5 leaves 5e-7; Newton's tolerance 1e-10 on the scaled states adds at
+    most 1e-10 / 2e-5 = 5e-6 of a scaled state per relative unit of the parameter)."""
     b = mc_runs._batch(params)
     lm, u = b.lm, np.array([params.F_ref, 0.0, 0.0])
     S = steady_state_sensitivity(lm, b.guess, u) / lm.scales[:, None]  # scaled states
     pull = np.linalg.norm(S, axis=0) * np.abs(lm.p0)
     for k in np.argsort(pull)[-3:]:
-        h = 1e-3 * abs(lm.p0[k])
+        h = 1e-5 * abs(lm.p0[k])
         up, dn = lm.p0.copy(), lm.p0.copy()
         up[k] += h
         dn[k] -= h

@@ -49,7 +49,9 @@ def test_mismatched_steady_state_is_the_nonlinear_loops(e_w, tau_0, f_alpha, alp
 def test_without_spread_every_run_is_the_nominal_design():
     study = uncertainty_study(P, n=3, uncertainty=Uncertainty(spread={}), workers=1)
     ref = scenarios.gust_study(P, dt=0.02)
-    np.testing.assert_allclose(study.runs["ratio"], ref.metrics["ratio"], rtol=1e-6)
+    # the Monte Carlo runs at rtol 1e-5, the study at 1e-6: the Monte Carlo's metrics are
+    # within 2e-5 relative of converged ones (measured, montecarlo.runs._RTOL)
+    np.testing.assert_allclose(study.runs["ratio"], ref.metrics["ratio"], rtol=2e-5)
     np.testing.assert_allclose(study.runs["steady_lift_error"], 0.0, atol=1e-12)
     assert study.runs["pass_steady"].all() and study.runs["pass_ratio"].all()
 

@@ -66,8 +66,10 @@ def test_steps_over_many_samples_use_the_dense_output():
 
 def test_it_converges_to_casadis_rosenbrock_on_the_closed_loop():
     """The paper's gusts: at rtol 1e-9 the two methods (orders 4 and 5) agree on the lift
-    to 1e-8 N, far below the default tolerance's 1e-6 N; at the default both are within
-    1e-6 N of that."""
+    to 1e-8 N, far below the default tolerance's errors.  At the default RODAS4 is within
+    1e-6 N of that (measured 1.1e-7 N on these 8 s).  CasADi's method takes larger steps
+    for the same tolerance and is less accurate: 1.8e-6 N, against the scipy baseline's
+    1.6e-6 N over the whole gust run (benchmarks/run.py), so its bound is 2.5e-6 N."""
     p = wingctl.WingParams()
     t = gusts.PAPER_GUSTS.time(0.01)[:801]
     inputs = {"F_ref": p.F_ref, "alpha": gusts.PAPER_GUSTS.alpha(t)}
@@ -78,9 +80,9 @@ def test_it_converges_to_casadis_rosenbrock_on_the_closed_loop():
         for s in ("rodas4", "rosenbrock")
     }
     assert np.max(np.abs(fine["rodas4"] - fine["rosenbrock"])) < 1e-8
-    for s in ("rodas4", "rosenbrock"):
+    for s, bound in (("rodas4", 1e-6), ("rosenbrock", 2.5e-6)):
         default = wingctl.simulate(loop, t, inputs, "trim", solver=s).outputs[iF]
-        assert np.max(np.abs(default - fine["rosenbrock"])) < 1e-6
+        assert np.max(np.abs(default - fine["rosenbrock"])) < bound
 
 
 def test_without_compiling_it_runs_casadis_method_in_the_virtual_machine():

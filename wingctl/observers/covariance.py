@@ -41,13 +41,15 @@ DEFAULT_P0 = np.diag([0.02**2, 0.5**2, 0.5**2])
 #: Smallest eigenvalue of the process noise Q the filter integrates (units of
 #: Q).  The Riccati flow keeps Sigma positive definite in exact arithmetic, but
 #: with a singular Q (e.g. diag(0, 0, q), or Q = 0) the steady Sigma is
-#: singular and the solver's absolute error on the covariance states (1e-12:
-#: ``wingctl.simulate``'s rtol 1e-6 times the covariance scale 1e-6) makes it
-#: indefinite (measured: eigenvalues down to -1.1e-12 in the observer test
-#: with Q = 0).  With every eigenvalue of Q at least q_floor, the smallest
-#: steady eigenvalue of Sigma is about q_floor / (2 |fast pole of A|):
-#: 8.2e-10 for the paper's wing (pole -610 rad/s), 800 times that tolerance.
-#: The paper's Q (smallest eigenvalue 1e-2) is not changed.
+#: singular and the solver's absolute error on the covariance states (rtol times
+#: their scales, :func:`wingctl.observers.ekf.covariance_scales`; with Q = 0 there is
+#: no steady covariance and the scale is 1e-6, so 1e-12 at ``wingctl.simulate``'s
+#: rtol 1e-6) makes it indefinite (measured: eigenvalues down to -1.1e-12 in the
+#: observer test with Q = 0).  With every eigenvalue of Q at least q_floor, the
+#: smallest steady eigenvalue of Sigma is about q_floor / (2 |fast pole of A|):
+#: 8.2e-10 for the paper's wing (pole -610 rad/s), 2600 times the tolerance on
+#: Sigma_00 (rtol 1e-6 times its scale 3.2e-7).  The paper's Q (smallest
+#: eigenvalue 1e-2) is not changed.
 Q_FLOOR = 1e-6
 
 

@@ -54,7 +54,9 @@ from .ekf_checks import alpha_range_check, covariance_check
 from .process import ProcessModel, default_tuning, extended_equations, wing_process
 
 __all__ = [
+    "FALLBACK_COVARIANCE_SCALE",
     "ProcessModel",
+    "covariance_scales",
     "ekf_matrices",
     "ekf_model",
     "extended_linear",
@@ -96,9 +98,25 @@ def ekf_model(
     inputs += [pl.inputs[pl.input_names.index(k)] for k in model.known]
     inputs = [Signal(s.name, s.unit, s.doc, may_drop=s.may_drop) for s in inputs]
     cov = covariance_labels(n)
-    states = [Signal(e, "", "estimate", scale=scale_of[e]) for e in est]
-    states += [Signal(c, "", "covariance entry", scale=1e-6) for c in cov]
     iu = np.triu_indices(n)
+    info = {
+        "role": "observer",
+        "process": model,
+        "Q": Q,
+        "Q_given": Q if Q_given is None else Q_given,
+        "R": R,
+        "P0": P0,
+        "estimates": est,
+        "covariance": cov,
+        "linear": extended_linear(model),
+        "leak_rate": leak_rates(model),
+    }
+    cov_scale = covariance_scales(info)
+    states = [Signal(e, "", "estimate", scale=scale_of[e]) for e in est]
+    states += [
+        Signal(c, "", "covariance entry", scale=float(cov_scale[i, j]))
+        for c, i, j in zip(cov, *iu, strict=True)
+    ]
 
     def eq(v):
         z = ca.vertcat(*[v.x[e] for e in est])
@@ -122,18 +140,6 @@ def ekf_model(
 
     p_plant = pl.param_values
     Qv = covariance_to_states(Q)
-    info = {
-        "role": "observer",
-        "process": model,
-        "Q": Q,
-        "Q_given": Q if Q_given is None else Q_given,
-        "R": R,
-        "P0": P0,
-        "estimates": est,
-        "covariance": cov,
-        "linear": extended_linear(model),
-        "leak_rate": leak_rates(model),
-    }
     return define(
         name,
         inputs=inputs,
@@ -147,6 +153,41 @@ def ekf_model(
         config=config,
         info=info,
     )
+
+
+#: The covariance scale where the reference covariance does not exist (module
+#: :func:`covariance_scales`), in the covariance's units.
+FALLBACK_COVARIANCE_SCALE = 1e-6
+
+
+def covariance_scales(info: dict) -> np.ndarray:
+    """Typical magnitude of each covariance entry of an EKF (its ``model.info``): n x n.
+
+    Sigma_ij is measured in units of ``sqrt(S_ii S_jj)``, with S the filter's steady
+    covariance (the CARE solution, :func:`steady_covariance_at`) with the plant at
+    rest, its known inputs and disturbances zero.  In those units the covariance is a
+    correlation matrix, so a tolerance ``rtol * scale`` bounds the error in correlation
+    units whatever the states' units; the error a step may make in the smallest
+    eigenvalue of Sigma is then about ``rtol`` times that of the correlation matrix
+    (0.0028 for the paper's filter, whose theta_dot and alpha estimates are 0.985
+    correlated), so the run check of positive definiteness keeps a margin of about
+    1000 at rtol 1e-6.  The steady covariance hardly depends on the operating point
+    (the paper's wing: within 3 % between rest and 0.62 rad at 77 kPa), so one
+    reference serves every run.
+
+    Where the CARE has no stabilising solution (a model that is not detectable), the
+    scale is :data:`FALLBACK_COVARIANCE_SCALE` for every entry.
+    """
+    model: ProcessModel = info["process"]
+    n = model.size
+    try:
+        z = _plant_guess(model, dict.fromkeys(model.known, 0.0))
+        d = np.diag(steady_covariance_at(info, z, [0.0] * len(model.known)))
+    except (np.linalg.LinAlgError, ValueError):
+        return np.full((n, n), FALLBACK_COVARIANCE_SCALE)
+    if not (np.all(np.isfinite(d)) and np.all(d > 0.0)):
+        return np.full((n, n), FALLBACK_COVARIANCE_SCALE)
+    return np.sqrt(np.outer(d, d))
 
 
 def extended_linear(model: ProcessModel) -> ca.Function:

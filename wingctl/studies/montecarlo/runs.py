@@ -67,9 +67,10 @@ METRICS = (
 )
 
 #: The runs' tolerance (RODAS4, the compiled default).  Measured on 300 rows of seed 0
-#: against runs at rtol 1e-9: every metric within 2e-5 relative, as CasADi's Rosenbrock
-#: at 1e-6 was before (1.9e-5), at 62 % of its time; the statistics' own sampling error
-#: is about 1 %.
+#: against runs at rtol 1e-9: the RMSEs within 1e-5 relative and the peak errors within
+#: 2.5e-5 (CasADi's Rosenbrock at 1e-6 gave 1.9e-5, in more time); the
+#: saturation time, a count of samples at a limit, differed by one sample (0.02 s) in one
+#: row.  The statistics' own sampling error is about 1 %.
 _RTOL = 1e-5
 
 #: Roles of the blocks that belong to the real wing (they take the sampled parameters).

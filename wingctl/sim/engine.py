@@ -23,10 +23,10 @@ of input samples:
   Rosenbrock method of order 4 with an embedded order-3 error estimate, in C with
   a dense LU; a one-step method restarts at a jump for free) calling the loop's
   generated right-hand side and Jacobian.  ``solver="rosenbrock"`` runs CasADi's
-  own 8-stage Rosenbrock method of order 5 instead: at the same tolerance the two
-  are alike in accuracy on the paper's scenarios (within 3x either way, all below
-  the scipy baseline's error) and it is 1.0 to 1.4 times slower, most of its step
-  going to a sparse QR and eight solves (benchmarks/run.py).  SUNDIALS CVODES
+  own 8-stage Rosenbrock method of order 5 instead: at the same tolerance its lift
+  error is 2.1e-6 N on the paper's gusts against RODAS4's 2.2e-7 N, and 2.4e-8 N
+  against 6.8e-8 N on the observer test, and it is 1.1 to 1.4 times slower, most of
+  its step going to a sparse QR and eight solves (benchmarks/run.py).  SUNDIALS CVODES
   through CasADi (``solver="cvodes"``) needed 2.6x the steps at 5x the error with
   restarts at the group boundaries, and its per-sample restarts on e-skin noise
   cost 5x the time (docs/architecture.md).

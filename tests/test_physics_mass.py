@@ -115,3 +115,25 @@ def test_mass_is_positive_and_even(params):
     assert np.all(M > 0)
     np.testing.assert_allclose(M, M[::-1], rtol=1e-13)
     np.testing.assert_allclose(dM, -dM[::-1], atol=1e-18)
+
+
+def test_series_is_kept_per_geometry_and_follows_every_geometry_change(params):
+    # the series is memoised on the fields it reads (h_poly, rho, w, L_T): a wing that
+    # differs in anything else shares it, a wing that differs in any of them does not
+    from wingctl.model.mass import mass_series
+
+    base = mass_series(params)
+    base[0] = -1.0  # a caller's copy: the kept series is not touched
+    assert mass_series(params)[0] > 0.0
+    stiffer = params.replace(E_w=2.0 * params.E_w)
+    np.testing.assert_array_equal(mass_series(stiffer), mass_series(params))
+    for field, factor in (("rho", 1.1), ("w", 0.9), ("L_T", 1.05)):
+        other = params.replace(**{field: factor * getattr(params, field)})
+        M_other = MassModel(other)(0.3)[0]
+        assert M_other == pytest.approx(_mass_by_quadrature(0.3, other), rel=1e-10)
+        assert not np.allclose(mass_series(other), mass_series(params), rtol=1e-6)
+    h2, h1, h0 = params.h_poly
+    thicker = params.replace(h_poly=(h2, h1, 1.1 * h0))
+    assert MassModel(thicker)(0.3)[0] == pytest.approx(
+        _mass_by_quadrature(0.3, thicker), rel=1e-10
+    )

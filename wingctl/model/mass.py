@@ -25,6 +25,7 @@ quadrature is done at run time.
 from __future__ import annotations
 
 import math
+from functools import lru_cache
 
 import numpy as np
 from numpy.polynomial import polynomial as npoly
@@ -39,21 +40,25 @@ __all__ = ["MassModel", "mass_series"]
 N_TERMS = 16
 
 
-def _moments(params: WingParams, j_max: int) -> np.ndarray:
+def _moments(h_poly, rho: float, w: float, L_T: float, j_max: int) -> np.ndarray:
     """mu_j = int_0^1 m(s) s^j ds for j = 0..j_max, kg (exact)."""
-    h2, h1, h0 = params.h_poly
-    scale = 2.0 * params.rho * params.w * params.L_T
+    h2, h1, h0 = h_poly
+    scale = 2.0 * rho * w * L_T
     j = np.arange(j_max + 1, dtype=float)
     return scale * (h2 / (j + 3.0) + h1 / (j + 2.0) + h0 / (j + 1.0))
 
 
-def rotational_inertia(params: WingParams) -> float:
-    """int_0^1 I(s) s^2 ds with I(s) = m(s)(2 h(s))^2/12, kg m^2 (Eq. inertiadistribution)."""
-    h = np.asarray(params.h_poly[::-1], dtype=float)  # ascending
-    m = 2.0 * params.rho * params.w * params.L_T * h
+def _rotational(h_poly, rho: float, w: float, L_T: float) -> float:
+    h = np.asarray(h_poly[::-1], dtype=float)  # ascending
+    m = 2.0 * rho * w * L_T * h
     integrand = npoly.polymul(npoly.polymul(m, npoly.polymul(2.0 * h, 2.0 * h)), [0.0, 0.0, 1.0])
     antider = npoly.polyint(integrand)
     return float(npoly.polyval(1.0, antider)) / 12.0
+
+
+def rotational_inertia(params: WingParams) -> float:
+    """int_0^1 I(s) s^2 ds with I(s) = m(s)(2 h(s))^2/12, kg m^2 (Eq. inertiadistribution)."""
+    return _rotational(tuple(params.h_poly), params.rho, params.w, params.L_T)
 
 
 def mass_series(params: WingParams, n_terms: int = N_TERMS) -> np.ndarray:
@@ -70,12 +75,23 @@ def mass_series(params: WingParams, n_terms: int = N_TERMS) -> np.ndarray:
     -------
     ndarray, shape (n_terms,)
     """
+    geometry = (tuple(float(v) for v in params.h_poly), params.rho, params.w, params.L_T)
+    return _series(geometry, int(n_terms)).copy()
+
+
+@lru_cache(maxsize=64)
+def _series(geometry: tuple, n_terms: int) -> np.ndarray:
+    """:func:`mass_series` of a geometry (h_poly, rho, w, L_T: all it depends on), kept: a
+    Monte Carlo varies the wing's stiffness and lift, not its shape, and computed the
+    same series for every row (0.15 ms of a 3.8 ms row)."""
+    h_poly, rho, w, L_T = geometry
     k = np.arange(n_terms)
     jj = k + 2
     a = np.array([2.0 * (-1.0) ** (j + 1) * (1.0 - 2.0 * j) / math.factorial(2 * j) for j in jj])
-    mu = _moments(params, 2 * int(jj[-1]))
-    c = params.L_T**2 * a * mu[2 * jj]
-    c[0] += rotational_inertia(params)
+    mu = _moments(h_poly, rho, w, L_T, 2 * int(jj[-1]))
+    c = L_T**2 * a * mu[2 * jj]
+    c[0] += _rotational(h_poly, rho, w, L_T)
+    c.flags.writeable = False
     return c
 
 

@@ -83,7 +83,7 @@ def mass_series(params: WingParams, n_terms: int = N_TERMS) -> np.ndarray:
 def _series(geometry: tuple, n_terms: int) -> np.ndarray:
     """:func:`mass_series` of a geometry (h_poly, rho, w, L_T: all it depends on), kept: a
     Monte Carlo varies the wing's stiffness and lift, not its shape, and computed the
-    same series for every row (0.15 ms of a 3.8 ms row)."""
+    same series for every row (0.2 ms of a 3.8 ms row)."""
     h_poly, rho, w, L_T = geometry
     k = np.arange(n_terms)
     jj = k + 2

@@ -168,3 +168,17 @@ def test_python_controls_own_simulation_agrees_with_wingctl_simulate():
     for label, tol in (("F_l", 1e-6), ("alpha_hat", 1e-6), ("P", 0.5)):
         i = loop.output_labels.index(label)
         np.testing.assert_allclose(ours.outputs[i], ref.outputs[i], atol=tol)
+
+
+def test_state_scales_are_the_blocks_and_the_loops_own_cannot_be_changed():
+    # the loop model builds its scales once (read-only); state_scales hands out a copy
+    loop = wingctl.closed_loop()
+    lm = loop_model(loop)
+    own = lm.scales
+    assert own is lm.scales and not own.flags.writeable
+    with pytest.raises(ValueError):
+        own[0] = 1.0
+    mine = wingctl.sim.state_scales(loop)
+    mine[0] = -1.0
+    expected = np.concatenate([s.model.scales for s in loop.syslist if s.nstates])
+    np.testing.assert_array_equal(lm.scales, expected)

@@ -58,7 +58,9 @@ def one_minus_cosine(t: ArrayLike, start: float, duration: float, amplitude: flo
     t = np.asarray(t, dtype=float)
     phase = (t - start) / duration
     inside = (phase >= 0.0) & (phase <= 1.0)
-    return np.where(inside, 0.5 * amplitude * (1.0 - np.cos(2.0 * np.pi * phase)), 0.0)
+    out = np.zeros_like(phase)  # the cosine only on the window (a train calls this per gust)
+    out[inside] = 0.5 * amplitude * (1.0 - np.cos(2.0 * np.pi * phase[inside]))
+    return out
 
 
 def gust_train(t: ArrayLike, gusts: Sequence[tuple[float, float, float]]) -> np.ndarray:

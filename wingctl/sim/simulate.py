@@ -40,7 +40,7 @@ def state_scales(system) -> np.ndarray:
     """Typical magnitude of each state of a wingctl loop or block (its blocks' declarations)."""
     if isinstance(system, Block):
         return system.model.scales
-    return loop_model(system).scales
+    return loop_model(system).scales.copy()
 
 
 def _as_loop(system):

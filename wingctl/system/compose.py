@@ -95,8 +95,9 @@ class LoopModel:
 
     @property
     def scales(self) -> np.ndarray:
-        """Typical magnitude of every state (the blocks' declarations)."""
-        return np.concatenate([b.scales for b in self.blocks if b.states] or [np.zeros(0)])
+        """Typical magnitude of every state (the blocks' declarations; read-only, built
+        once: Newton and every integration ask for it)."""
+        return self.derived("scales", _state_scales)
 
     def block(self, name: str) -> BlockModel:
         """A block's definition by subsystem name."""
@@ -173,6 +174,12 @@ class LoopModel:
             raise ValueError(f"unknown function kind {kind!r}")
         self._cache[kind] = fn
         return fn
+
+
+def _state_scales(lm: LoopModel) -> np.ndarray:
+    a = np.concatenate([b.scales for b in lm.blocks if b.states] or [np.zeros(0)])
+    a.flags.writeable = False
+    return a
 
 
 class NumericFunction:

@@ -7,7 +7,6 @@ import math
 import numbers
 from dataclasses import field
 from functools import lru_cache
-from types import SimpleNamespace
 from typing import Any
 
 import numpy as np
@@ -154,30 +153,29 @@ def _check_polynomials(h_poly: tuple, I_t_poly: tuple, P_min: float, P_max: floa
     """The polynomial checks of :func:`check_consistency` (kept per argument set: a Monte
     Carlo builds thousands of wings that share their polynomials; a failed check raises
     every time, nothing is kept of it)."""
-    p = SimpleNamespace(h_poly=h_poly, I_t_poly=I_t_poly, P_min=P_min, P_max=P_max)
     s = np.linspace(0.0, 1.0, 201)
-    if np.any(np.polyval(p.h_poly, s) <= 0.0):
+    if np.any(np.polyval(h_poly, s) <= 0.0):
         raise ParameterError(
-            f"h_poly = {p.h_poly!r} gives a non-positive half-thickness h(s) on "
+            f"h_poly = {h_poly!r} gives a non-positive half-thickness h(s) on "
             "s in [0, 1]; the valid range is h(s) > 0 m on the whole tail"
         )
-    P = np.linspace(p.P_min, p.P_max, 201)
-    if np.any(np.polyval(p.I_t_poly, P) <= 0.0):
+    P = np.linspace(P_min, P_max, 201)
+    if np.any(np.polyval(I_t_poly, P) <= 0.0):
         raise ParameterError(
-            f"I_t_poly = {p.I_t_poly!r} gives a non-positive tube second moment "
-            f"I_t(P) on [P_min, P_max] = [{p.P_min}, {p.P_max}] Pa; valid: > 0 m^4"
+            f"I_t_poly = {I_t_poly!r} gives a non-positive tube second moment "
+            f"I_t(P) on [P_min, P_max] = [{P_min}, {P_max}] Pa; valid: > 0 m^4"
         )
-    dI = np.polyder(np.asarray(p.I_t_poly, dtype=float))
-    cand = [p.P_min, p.P_max]
+    dI = np.polyder(np.asarray(I_t_poly, dtype=float))
+    cand = [P_min, P_max]
     for root in np.roots(np.polyder(dI)) if dI.size > 1 else []:
-        if abs(root.imag) < 1e-12 * max(1.0, abs(root)) and p.P_min < root.real < p.P_max:
+        if abs(root.imag) < 1e-12 * max(1.0, abs(root)) and P_min < root.real < P_max:
             cand.append(float(root.real))
     slope = min(float(np.polyval(dI, c)) for c in cand)
     if not slope > 0.0:
         at = min(cand, key=lambda c: float(np.polyval(dI, c)))
         raise ParameterError(
-            f"I_t_poly = {p.I_t_poly!r} is not increasing on [P_min, P_max] = "
-            f"[{p.P_min}, {p.P_max}] Pa (dI_t/dP = {slope:.3g} m^4/Pa at P = "
+            f"I_t_poly = {I_t_poly!r} is not increasing on [P_min, P_max] = "
+            f"[{P_min}, {P_max}] Pa (dI_t/dP = {slope:.3g} m^4/Pa at P = "
             f"{at:.6g} Pa); the tubes must stiffen with pressure (Sec. II-C), so "
             "that each tube stiffness k_a is reached by exactly one pressure (trim)"
         )

@@ -60,8 +60,9 @@ def scaled_rhs(model: LoopModel, z, u, m, pp, h):
     pp = [p; sig] (the block parameters, then the state scales)."""
     npar = int(model.p.numel())
     sig, p = pp[npar:], _head(pp, npar)
-    lm = model
-    f = ca.substitute(lm.dx, ca.vertcat(lm.x, lm.u, lm.m, lm.p), ca.vertcat(sig * z, u, m, p))
+    f = ca.substitute(
+        model.dx, ca.vertcat(model.x, model.u, model.m, model.p), ca.vertcat(sig * z, u, m, p)
+    )
     return h * f / sig
 
 

@@ -138,9 +138,12 @@ def test_an_interrupted_forced_run_leaves_the_previous_output(tmp_path, long_inp
 @pytest.mark.parametrize("group", [True, False], ids=["ctrl-c", "kill -INT"])
 def test_ctrl_c_stops_a_monte_carlo_batch_and_its_workers(tmp_path, group):
     # 4 s after montecarlo() is entered the batch runs in its process pool; without
-    # the child process the pool finished every queued run first (70-80 s measured)
+    # the child process the pool finished every queued run first.  20,000 runs take
+    # about 40 s on 2 cores here (10,000 about 20 s, the target), so the signal
+    # always lands mid-batch; 2,000 runs had become fast enough (about 4 s) to finish
+    # just before it, and the interrupt then hit the interpreter's exit instead
     out = tmp_path / "mc.csv"
-    argv = ["montecarlo", "--n", "2000", "--workers", "2", "--no-progress", "-o", str(out)]
+    argv = ["montecarlo", "--n", "20000", "--workers", "2", "--no-progress", "-o", str(out)]
     res = _interrupt(tmp_path, "wingctl.studies.montecarlo:montecarlo", argv, 4.0, group)
     _check(*res, tmp_path, [])
 

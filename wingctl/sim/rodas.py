@@ -8,10 +8,12 @@ loop's equations still come from one source: CasADi generates the C of the scale
 right-hand side, its exact Jacobian and input derivative (automatic differentiation)
 and the output function, and the integrator calls them.  Why a second integrator: per
 step, CasADi's spends most of its time in a sparse QR and its eight solves; RODAS4's
-dense LU of the small iteration matrix with six solves costs a quarter of that, which
-more than pays for the lower order's extra steps at the same accuracy
-(benchmarks/run.py).  The functions are exported with CasADi's external-function
-interface, so the engine loads and calls them like the generated ones.
+LU of the small iteration matrix with six solves costs a quarter of that, which more
+than pays for the lower order's extra steps at the same accuracy (benchmarks/run.py).
+The LU is straight-line C for the Jacobian's sparsity pattern (:mod:`.sparse_lu`), with
+the dense LU where a pivot fails its threshold test.  The functions are exported with
+CasADi's external-function interface, so the engine loads and calls them like the
+generated ones.
 
 There is no virtual-machine version: without a C compiler the engine runs CasADi's
 ``rosenbrock`` in its virtual machine instead (other numbers, within the tolerance).
@@ -29,10 +31,12 @@ from __future__ import annotations
 from importlib import resources
 
 import casadi as ca
+import numpy as np
 
 from ..system.compose import LoopModel
 from .compiler import CUnit
 from .group_function import MAX_STEPS, controls_per_group, scaled_rhs
+from .sparse_lu import lu_source
 
 __all__ = ["MAX_STEP_RATE", "rodas_unit"]
 
@@ -43,23 +47,25 @@ __all__ = ["MAX_STEP_RATE", "rodas_unit"]
 MAX_STEP_RATE = 1e5
 
 
-def _functions(lm: LoopModel, pre: str) -> list[ca.Function]:
+def _functions(lm: LoopModel, pre: str) -> tuple[list[ca.Function], np.ndarray]:
     """The generated pieces: the scaled right-hand side F(z, u, m, pp, h) = h f(sig z, u,
     m, p) / sig; (F, dF/dz dense, dF/du du) of (z, u, du, m, pp, h); and the outputs
-    (y, y_valid) of (x, u, m, p)."""
+    (y, y_valid) of (x, u, m, p).  With them, where dF/dz can be nonzero (n x n bool)."""
     n, nu, nm, npar = lm.nstates, int(lm.u.numel()), int(lm.m.numel()), int(lm.p.numel())
     z, u, du = ca.SX.sym("z", n), ca.SX.sym("u", nu), ca.SX.sym("du", nu)
     m, pp, h = ca.SX.sym("m", nm), ca.SX.sym("pp", npar + n), ca.SX.sym("h")
     F = scaled_rhs(lm, z, u, m, pp, h)
-    J = ca.densify(ca.jacobian(F, z))
+    J = ca.jacobian(F, z)
+    pattern = np.array(ca.DM(J.sparsity(), 1.0)) != 0.0
     Ft = ca.densify(ca.jtimes(F, u, du))
     y = ca.densify(lm.y)
     v = ca.densify(lm.y_valid)
-    return [
+    fns = [
         ca.Function(f"{pre}_f", [z, u, m, pp, h], [ca.densify(F)]),
-        ca.Function(f"{pre}_fj", [z, u, du, m, pp, h], [ca.densify(F), J, Ft]),
+        ca.Function(f"{pre}_fj", [z, u, du, m, pp, h], [ca.densify(F), ca.densify(J), Ft]),
         ca.Function(f"{pre}_g", [lm.x, lm.u, lm.m, lm.p], [y, v]),
     ]
+    return fns, pattern
 
 
 def _export(name: str, G: int, affine: bool, size: int, shapes: list[tuple[int, int]]) -> str:
@@ -122,7 +128,7 @@ def rodas_unit(
     n, nu, nm = lm.nstates, int(lm.u.numel()), int(lm.m.numel())
     npar, ny = int(lm.p.numel()), int(lm.y.numel())
     pre = "wgr"
-    fns = _functions(lm, pre)
+    fns, pattern = _functions(lm, pre)
     defs = {
         "WG_N": n,
         "WG_NU": nu,
@@ -139,6 +145,7 @@ def rodas_unit(
     head = "\n".join(f"#define {k} {v}" for k, v in defs.items())
     head += f"\n#define WG_RTOL {float(rtol)!r}\n"
     head += f"#define WG_F {pre}_f\n#define WG_FJ {pre}_fj\n#define WG_G {pre}_g\n"
+    head += lu_source(pattern)
     body = (resources.files(__package__) / "templates" / "rodas4.c.in").read_text()
     names, exports = [], []
     for (G, affine), size in zip(keys, sizes, strict=True):

@@ -215,7 +215,7 @@ def test_the_screening_certifies_only_matrices_above_the_shift(n, seed, gap):
     lam = lam - lam[:, :1] + mu + gap  # smallest eigenvalue mu + gap, the others spread
     S = Q @ (lam[:, :, None] * np.swapaxes(Q, 1, 2))
     S = 0.5 * (S + np.swapaxes(S, 1, 2))
-    ok = _certainly_above(S, mu)
+    ok = _certainly_above(covariance_to_states(S), mu)
     exact = np.linalg.eigvalsh(S)[:, 0]
     assert np.all(exact[ok] > mu)
     if gap == 0.0:

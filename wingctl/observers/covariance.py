@@ -114,7 +114,7 @@ def smallest_eigenvalue(S: np.ndarray, stride: int = 32) -> tuple[float, int]:
     Parameters
     ----------
     S : ndarray (N, n, n)
-        Symmetric matrices.
+        Symmetric matrices (as ``eigvalsh``, only the lower triangle is read).
     stride : int
         Spacing of the anchors.
 
@@ -124,16 +124,16 @@ def smallest_eigenvalue(S: np.ndarray, stride: int = 32) -> tuple[float, int]:
         The smallest eigenvalue (units of ``S``) and the first index where it occurs.
     """
     S = np.asarray(S, dtype=float)
-    flat = S.reshape(S.shape[0], -1)
-    return _screened_minimum(flat, np.ones(flat.shape[1]), lambda idx: S[idx], stride)
+    i, j = triangle(S.shape[-1])
+    return _screened_minimum(S[:, j, i], stride)
 
 
 def smallest_covariance_eigenvalue(s: np.ndarray, stride: int = 32) -> tuple[float, int]:
     """:func:`smallest_eigenvalue` of symmetric matrices given by their unique entries.
 
-    The same value and index, without building the N matrices: the distances come
-    from the entries (an off-diagonal one counts twice in the Frobenius norm) and
-    only the anchors and the candidates are made into matrices.
+    The same value and index, without building the N matrices: the distances and the
+    elimination work on the entries (an off-diagonal one counts twice in the Frobenius
+    norm), and only the anchors and the candidates left are made into matrices.
 
     Parameters
     ----------
@@ -143,34 +143,29 @@ def smallest_covariance_eigenvalue(s: np.ndarray, stride: int = 32) -> tuple[flo
     stride : int
         Spacing of the anchors.
     """
-    s = np.asarray(s, dtype=float)
+    return _screened_minimum(np.asarray(s, dtype=float), stride)
+
+
+def _screened_minimum(s: np.ndarray, stride: int) -> tuple[float, int]:
+    """The core of :func:`smallest_eigenvalue`, on the unique entries ``s`` (N, k)."""
+    N = s.shape[0]
     i, j = triangle(covariance_size(s.shape[1]))
     weights = np.where(i == j, 1.0, 2.0)
-    return _screened_minimum(s, weights, lambda idx: covariance_from_states(s[idx]), stride)
-
-
-def _screened_minimum(flat, weights, matrices, stride: int) -> tuple[float, int]:
-    """The core of :func:`smallest_eigenvalue`: ``flat`` (N, k) holds each matrix's
-    entries, ``weights`` their multiplicity in the Frobenius norm, and ``matrices(idx)``
-    builds the matrices at the indices ``idx``."""
-    N = flat.shape[0]
     anchors = np.arange(0, N, stride)
-    S_a = matrices(anchors)
-    lam_a = np.linalg.eigvalsh(S_a)[:, 0]
+    lam_a = np.linalg.eigvalsh(covariance_from_states(s[anchors]))[:, 0]
     # each matrix against its nearest anchor
     near = np.minimum((np.arange(N) + stride // 2) // stride, anchors.size - 1)
-    D = flat - flat[anchors[near]]
+    D = s - s[anchors[near]]
     dist = np.sqrt((D * D) @ weights)
     bound = lam_a[near] - dist
     best = float(lam_a.min())
     cand = np.flatnonzero(bound <= best)
     # a matrix equal to its anchor (a run at rest) has the anchor's eigenvalues exactly
     moved = cand[dist[cand] > 0.0]
-    S_m = matrices(moved)
-    keep = ~_certainly_above(S_m, best)
-    lam_m = np.linalg.eigvalsh(S_m[keep])[:, 0] if keep.any() else np.zeros(0)
+    moved = moved[~_certainly_above(s[moved], best)]
+    lam_m = np.linalg.eigvalsh(covariance_from_states(s[moved]))[:, 0] if moved.size else []
     rest = cand[dist[cand] == 0.0]
-    idx = np.concatenate([rest, moved[keep]])
+    idx = np.concatenate([rest, moved])
     lam = np.concatenate([lam_a[near[rest]], lam_m])
     order = np.argsort(idx, kind="stable")
     idx, lam = idx[order], lam[order]
@@ -178,27 +173,45 @@ def _screened_minimum(flat, weights, matrices, stride: int) -> tuple[float, int]
     return float(lam[k]), int(idx[k])
 
 
-def _certainly_above(S: np.ndarray, mu: float) -> np.ndarray:
-    """Per matrix of the stack S (N, n, n): True where lambda_min(S_i) > mu for certain.
+@lru_cache(maxsize=16)
+def _positions(n: int) -> np.ndarray:
+    """(n, n) index of entry (a, b) in the unique-entry layout, either order."""
+    i, j = triangle(n)
+    pos = np.empty((n, n), dtype=int)
+    pos[i, j] = pos[j, i] = np.arange(i.size)
+    pos.flags.writeable = False
+    return pos
 
-    Cholesky's elimination (no pivoting, vectorised over the stack) of
-    M = S_i - (mu + delta) I: where every pivot is positive, the computed factors are
-    exactly those of a positive definite M + E with ||E||_2 <= n gamma_(n+1) ||M||
-    (Higham, *Accuracy and Stability of Numerical Algorithms*, Thm 10.3), and
-    delta = 8 n^2 eps ||S_i - mu I||_F exceeds that, so S_i - mu I is positive
-    definite in exact arithmetic.  A NaN is never certified.
+
+def _certainly_above(s: np.ndarray, mu: float) -> np.ndarray:
+    """Per symmetric matrix S_i, given by its unique entries ``s`` (N, n(n+1)/2) in the
+    layout of :func:`covariance_to_states`: True where lambda_min(S_i) > mu for certain.
+
+    Cholesky's elimination without square roots (LDL^T, no pivoting, vectorised over
+    the matrices, on the entries of the upper triangle) of M = S_i - (mu + delta) I:
+    where every pivot is positive, the computed factors are exactly those of a
+    positive definite M + E with ||E||_2 <= n gamma_(n+1) ||M|| (Higham, *Accuracy
+    and Stability of Numerical Algorithms*, Thm 10.3), and delta = 8 n^2 eps
+    ||S_i - mu I||_F exceeds that, so S_i - mu I is positive definite in exact
+    arithmetic.  A NaN is never certified.
     """
-    N, n = S.shape[0], S.shape[-1]
-    eye = np.eye(n)
-    M = S - mu * eye
-    delta = 8.0 * n * n * np.finfo(float).eps * np.sqrt(np.einsum("ijk,ijk->i", M, M))
-    A = M - delta[:, None, None] * eye
-    ok = np.ones(N, bool)
+    n = covariance_size(s.shape[1])
+    pos = _positions(n)
+    diag = pos[np.arange(n), np.arange(n)]
+    i, j = triangle(n)
+    A = s.T.copy()  # one row per entry: each operation below acts on all N matrices
+    A[diag] -= mu
+    delta = 8.0 * n * n * np.finfo(float).eps * np.sqrt(np.where(i == j, 1.0, 2.0) @ (A * A))
+    A[diag] -= delta
+    ok = np.ones(s.shape[0], bool)
     for k in range(n):
-        d = A[:, k, k]
+        d = A[pos[k, k]]
         ok &= d > 0.0
-        col = A[:, k + 1 :, k] / np.where(ok, d, 1.0)[:, None]
-        A[:, k + 1 :, k + 1 :] -= col[:, :, None] * A[:, k, k + 1 :][:, None, :]
+        inv = 1.0 / np.where(ok, d, 1.0)
+        for a in range(k + 1, n):
+            m = A[pos[k, a]] * inv  # the multiplier of row a
+            for b in range(a, n):
+                A[pos[a, b]] -= m * A[pos[k, b]]
     return ok
 
 

@@ -119,6 +119,13 @@ def _direct_sources(lm: LoopModel) -> dict[str, tuple[str, int]]:
     return direct
 
 
+def _rows(signals) -> np.ndarray:
+    """A response's signals (python-control's ``NamedSignal``) as a plain 2-D array: its
+    rows are then plain views, not named signals built on every access (0.6 of the
+    checks' 1.5 ms on the paper's gusts)."""
+    return np.atleast_2d(np.asarray(signals))
+
+
 class _Signals:
     """Every block output and input along a run, each found the cheapest way on first use.
 
@@ -129,7 +136,7 @@ class _Signals:
     def __init__(self, lm: LoopModel, resp, X, U, M, p, evaluate=None) -> None:
         self.lm, self.args, self.evaluate = lm, (X, U, M, p), evaluate
         self._all: dict | None = None
-        rows = {"u": np.atleast_2d(resp.inputs), "y": np.atleast_2d(resp.outputs)}
+        rows = {"u": _rows(resp.inputs), "y": _rows(resp.outputs)}
         src = lm.derived("direct_sources", _direct_sources)
         self._direct = {name: rows[kind][r] for name, (kind, r) in src.items()}
 
@@ -185,8 +192,8 @@ def run_checks(lm: LoopModel, resp, X, U_clean, M, p, evaluate=None) -> list:
     """
     t = np.asarray(resp.time, float)
     sig = _Signals(lm, resp, X, U_clean, M, p, evaluate)
-    loop_named = dict(zip(resp.input_labels, np.atleast_2d(resp.inputs), strict=True))
-    for k, row in zip(resp.output_labels, np.atleast_2d(resp.outputs), strict=True):
+    loop_named = dict(zip(resp.input_labels, _rows(resp.inputs), strict=True))
+    for k, row in zip(resp.output_labels, _rows(resp.outputs), strict=True):
         loop_named.setdefault(k, row)
     n_out = sum(len(bm.outputs) for bm in lm.blocks)
     shorts = [k.split(".", 1)[1] for k in lm.signal_names[:n_out]]

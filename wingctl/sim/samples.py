@@ -126,6 +126,7 @@ def sample_groups(
             ok &= ck[top] - ck[np.minimum(k + 1, N)] == 0
             fits.append((G, ok.tolist()))
     out = []
+    top = pw[0]
     for start, end in zip(cuts[:-1].tolist(), cuts[1:].tolist(), strict=True):
         k = start
         while k < end:
@@ -134,8 +135,8 @@ def sample_groups(
                     out.append((k, G, True))
                     k += G
                     break
-            else:
-                size = next(G for G in pw if k + G <= end)
+            else:  # the largest shape that fits (most often the largest of all)
+                size = top if k + top <= end else next(G for G in pw if k + G <= end)
                 out.append((k, size, False))
                 k += size
     return out

@@ -15,6 +15,7 @@ import scipy.linalg as sl
 import wingctl
 from wingctl.blocks import Block, Signal, define
 from wingctl.sim.compiler import compiler
+from wingctl.sim.group_function import packed_parameters
 from wingctl.sim.rodas import _functions
 from wingctl.sim.sparse_lu import MAX_OPERATIONS, THRESHOLD, elimination_order, lu_source
 from wingctl.system import loop_model
@@ -184,7 +185,7 @@ def test_the_integrator_with_its_dense_fallback_meets_the_closed_form(tmp_path, 
     lm = loop_model(loop)
     fns, pattern = _functions(lm, "t_osc")
     assert elimination_order(pattern)[0] == [2, 0, 1]
-    pp = np.r_[np.asarray(lm.p0, float).ravel(), lm.scales]
+    pp = packed_parameters(lm.p0, lm.scales)
     J = np.array(fns[1]([1.0, 0.0, 0.0], 0.0, 0.0, [], pp, 0.01)[1])
     A = np.array([[0.0, 1.0, 0.0], [-k, -c, b], [1.0, 0.0, -1.0]])
     assert np.allclose(J, 0.01 * A)

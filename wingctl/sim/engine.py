@@ -66,7 +66,13 @@ from ..errors import SimulationError
 from ..system.compose import LoopModel
 from .batch_call import BatchCall
 from .compiler import compile_functions, compiler
-from .group_function import MAX_STEPS, batch_function, controls_per_group, padding_controls
+from .group_function import (
+    MAX_STEPS,
+    batch_function,
+    controls_per_group,
+    packed_parameters,
+    padding_controls,
+)
 from .memory import keep_heap_pad
 from .rodas import rodas_unit
 from .samples import (
@@ -300,7 +306,7 @@ class Simulator:
         lm = self.model
         p = lm.p0 if params is None else np.asarray(params, dtype=float)
         sig = lm.scales if scales is None else np.asarray(scales, dtype=float)
-        pp = np.r_[p, sig]
+        pp = packed_parameters(p, sig)
         N = t.size - 1
         M = np.asarray(M, dtype=float).reshape(self.nm, N + 1)
         Mi = interval_masks(M)

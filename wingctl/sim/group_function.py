@@ -11,6 +11,13 @@ Controls of a group, in order: the group's start time and sample spacing h, the
 G + 1 input samples (sample by sample), the group's interval mask (constant
 within a group) and the G sample masks.  A group with h = 0 is padding: it keeps
 the state and costs neither integration nor outputs.
+
+Parameters of a group, pp = [p; sig; 1 / sig] (:func:`packed_parameters`): the block
+parameters, the state scales and their inverses.  The inverses are there so that the
+scaled right-hand side multiplies where it would divide: CasADi keeps every division of
+the expression graph, and dividing each entry of the Jacobian by its row's scale cost
+an eighth of its evaluation (72 divisions of the closed loop's 121; measured with both
+versions interleaved in one process).
 """
 
 from __future__ import annotations
@@ -24,7 +31,9 @@ __all__ = [
     "MAX_STEPS",
     "batch_function",
     "controls_per_group",
+    "packed_parameters",
     "padding_controls",
+    "parameters_per_group",
     "scaled_rhs",
 ]
 
@@ -49,6 +58,17 @@ def padding_controls(model: LoopModel, G: int) -> np.ndarray:
     return c
 
 
+def parameters_per_group(model: LoopModel) -> int:
+    """Length of a group's parameters pp (module notes)."""
+    return int(model.p.numel()) + 2 * model.nstates
+
+
+def packed_parameters(p: np.ndarray, sig: np.ndarray) -> np.ndarray:
+    """A group's parameters pp = [p; sig; 1 / sig] (module notes)."""
+    sig = np.asarray(sig, dtype=float)
+    return np.r_[np.asarray(p, dtype=float).ravel(), sig, 1.0 / sig]
+
+
 def _head(v, k: int):
     """The first k entries of a column (CasADi slices a 1 x 1 column to 1 x 0 for k = 0)."""
     return v[:k] if k else type(v)(0, 1)
@@ -57,13 +77,13 @@ def _head(v, k: int):
 def scaled_rhs(model: LoopModel, z, u, m, pp, h):
     """The loop's right-hand side in the integrators' variables: h f(sig z, u, m, p) / sig,
     for the scaled state z, the time tau in sample intervals of h seconds and
-    pp = [p; sig] (the block parameters, then the state scales)."""
-    npar = int(model.p.numel())
-    sig, p = pp[npar:], _head(pp, npar)
+    pp = [p; sig; 1 / sig] (module notes)."""
+    npar, n = int(model.p.numel()), model.nstates
+    p, sig, inv = _head(pp, npar), pp[npar : npar + n], pp[npar + n : npar + 2 * n]
     f = ca.substitute(
         model.dx, ca.vertcat(model.x, model.u, model.m, model.p), ca.vertcat(sig * z, u, m, p)
     )
-    return h * f / sig
+    return h * f * inv
 
 
 def batch_function(
@@ -94,7 +114,7 @@ def batch_function(
     tau = ca.SX.sym("tau")
     z = ca.SX.sym("z", n)
     c = ca.SX.sym("c", controls_per_group(lm, G))
-    pp = ca.SX.sym("pp", npar + n)
+    pp = ca.SX.sym("pp", parameters_per_group(lm))
     h = c[1]
     U = ca.reshape(c[2 : 2 + nu * (G + 1)], nu, G + 1)
     # the masks are constant within a group (a change of mask ends a group)
@@ -122,7 +142,7 @@ def batch_function(
     integ = ca.integrator(f"integ{kind}{G}", solver, dae, 0.0, list(range(1, G + 1)), opts)
     x0 = ca.MX.sym("x0", n)
     cm = ca.MX.sym("c", controls_per_group(lm, G))
-    pm = ca.MX.sym("pp", npar + n)
+    pm = ca.MX.sym("pp", parameters_per_group(lm))
     X = integ(x0=x0, p=ca.vertcat(cm, pm))["xf"]
     # the loop's outputs at the group's G sample times, from the physical states, the
     # input samples and the sample masks
@@ -131,7 +151,7 @@ def batch_function(
     Us = ca.reshape(cm[2 + nu : 2 + nu * (G + 1)], nu, G)
     Ms = ca.reshape(cm[off:], nm, G)
     g = lm.function("g").map(G)
-    Y, V = g(X * ca.repmat(pm[npar:], 1, G), Us, Ms, _head(pm, npar))
+    Y, V = g(X * ca.repmat(pm[npar : npar + n], 1, G), Us, Ms, _head(pm, npar))
     args = [x0, cm, pm]
     run = ca.Function("run", args, [X[:, -1], X, ca.reshape(Y, ny, G), V])
     # a padding group (h = 0) is skipped: the state stays, at no integration cost

@@ -35,7 +35,7 @@ import numpy as np
 
 from ..system.compose import LoopModel
 from .compiler import CUnit
-from .group_function import MAX_STEPS, controls_per_group, scaled_rhs
+from .group_function import MAX_STEPS, controls_per_group, parameters_per_group, scaled_rhs
 from .sparse_lu import lu_source
 
 __all__ = ["MAX_STEP_RATE", "rodas_unit"]
@@ -51,9 +51,9 @@ def _functions(lm: LoopModel, pre: str) -> tuple[list[ca.Function], np.ndarray]:
     """The generated pieces: the scaled right-hand side F(z, u, m, pp, h) = h f(sig z, u,
     m, p) / sig; (F, dF/dz dense, dF/du du) of (z, u, du, m, pp, h); and the outputs
     (y, y_valid) of (x, u, m, p).  With them, where dF/dz can be nonzero (n x n bool)."""
-    n, nu, nm, npar = lm.nstates, int(lm.u.numel()), int(lm.m.numel()), int(lm.p.numel())
+    n, nu, nm = lm.nstates, int(lm.u.numel()), int(lm.m.numel())
     z, u, du = ca.SX.sym("z", n), ca.SX.sym("u", nu), ca.SX.sym("du", nu)
-    m, pp, h = ca.SX.sym("m", nm), ca.SX.sym("pp", npar + n), ca.SX.sym("h")
+    m, pp, h = ca.SX.sym("m", nm), ca.SX.sym("pp", parameters_per_group(lm)), ca.SX.sym("h")
     F = scaled_rhs(lm, z, u, m, pp, h)
     J = ca.jacobian(F, z)
     pattern = np.array(ca.DM(J.sparsity(), 1.0)) != 0.0
@@ -151,7 +151,7 @@ def rodas_unit(
     for (G, affine), size in zip(keys, sizes, strict=True):
         name = f"rodas{'a' if affine else ''}{G}"
         nc = controls_per_group(lm, G)
-        shapes = [(n, 1), (nc, size), (npar + n, size), (n, size)]
+        shapes = [(n, 1), (nc, size), (parameters_per_group(lm), size), (n, size)]
         shapes += [(n, G * size), (ny, G * size), (ny, G * size)]
         names.append(name)
         exports.append(_export(name, G, affine, size, shapes))

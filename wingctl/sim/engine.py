@@ -21,7 +21,8 @@ of input samples:
   the jump costs no accuracy.  The masks are therefore constant within a group.
 - The integrator is RODAS4 (:mod:`.rodas`: a 6-stage, stiffly accurate, L-stable
   Rosenbrock method of order 4 with an embedded order-3 error estimate, in C with
-  a dense LU; a one-step method restarts at a jump for free) calling the loop's
+  a sparse LU generated for the Jacobian's pattern; a one-step method restarts at a
+  jump for free) calling the loop's
   generated right-hand side and Jacobian.  ``solver="rosenbrock"`` runs CasADi's
   own 8-stage Rosenbrock method of order 5 instead: at the same tolerance its lift
   error is 2.1e-6 N on the paper's gusts against RODAS4's 2.2e-7 N, and 2.4e-8 N

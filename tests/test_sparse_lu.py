@@ -197,3 +197,22 @@ def test_the_integrator_with_its_dense_fallback_meets_the_closed_form(tmp_path, 
     r = wingctl.simulate(loop, t, {"w": 0.0}, {"q": 1.0, "v": 0.0, "r": 0.0}, rtol=rtol)
     exact = np.array([(sl.expm(A * s) @ [1.0, 0.0, 0.0])[0] for s in t])
     assert np.max(np.abs(np.asarray(r.outputs).ravel() - exact)) < 10.0 * rtol
+
+
+@needs_cc
+def test_a_loop_too_large_for_straight_line_code_runs_on_the_dense_lu(monkeypatch, tmp_path):
+    """With the straight-line limit at zero the generated source keeps only the dense LU
+    (WG_SPARSE 0, the path of loops whose elimination exceeds MAX_OPERATIONS), and the
+    integration meets the same closed form."""
+    import wingctl.sim.sparse_lu as sparse_lu
+
+    monkeypatch.setattr(sparse_lu, "MAX_OPERATIONS", 0)
+    monkeypatch.setenv("WINGCTL_CACHE", str(tmp_path))
+    k, c, b = 1000.0, 1001.0, 9.0  # another loop than above: its own compiled functions
+    loop = _oscillator(k, c, b)
+    assert lu_source(_functions(loop_model(loop), "t_dense")[1]) == "#define WG_SPARSE 0\n"
+    t = np.linspace(0.0, 20.0, 2001)
+    r = wingctl.simulate(loop, t, {"w": 0.0}, {"q": 1.0, "v": 0.0, "r": 0.0}, rtol=1e-6)
+    A = np.array([[0.0, 1.0, 0.0], [-k, -c, b], [1.0, 0.0, -1.0]])
+    exact = np.array([(sl.expm(A * s) @ [1.0, 0.0, 0.0])[0] for s in t])
+    assert np.max(np.abs(np.asarray(r.outputs).ravel() - exact)) < 1e-5

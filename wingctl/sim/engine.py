@@ -20,17 +20,16 @@ of input samples:
   on the jump sample and no step straddles it: the solver restarts there and
   the jump costs no accuracy.  The masks are therefore constant within a group.
 - The integrator is RODAS4 (:mod:`.rodas`: a 6-stage, stiffly accurate, L-stable
-  Rosenbrock method of order 4 with an embedded order-3 error estimate, in C with
-  a sparse LU generated for the Jacobian's pattern; a one-step method restarts at a
-  jump for free) calling the loop's
-  generated right-hand side and Jacobian.  ``solver="rosenbrock"`` runs CasADi's
-  own 8-stage Rosenbrock method of order 5 instead: at the same tolerance its lift
-  error is 2.1e-6 N on the paper's gusts against RODAS4's 2.2e-7 N, and 2.4e-8 N
-  against 6.8e-8 N on the observer test, and it is 1.1 to 1.4 times slower, most of
-  its step going to a sparse QR and eight solves (benchmarks/run.py).  SUNDIALS CVODES
-  through CasADi (``solver="cvodes"``) needed 2.6x the steps at 5x the error with
-  restarts at the group boundaries, and its per-sample restarts on e-skin noise
-  cost 5x the time (docs/architecture.md).
+  Rosenbrock method of order 4 with an embedded order-3 error estimate, in C with a
+  sparse LU generated for the Jacobian's pattern; a one-step method restarts at a jump
+  for free) calling the loop's generated right-hand side and Jacobian.
+  ``solver="rosenbrock"`` runs CasADi's own 8-stage Rosenbrock method of order 5
+  instead: at the same tolerance its lift error is 2.1e-6 N on the paper's gusts against
+  RODAS4's 2.2e-7 N, and 2.4e-8 N against 6.8e-8 N on the observer test, and it is 1.1
+  to 1.4 times slower, most of its step going to a sparse QR and eight solves
+  (benchmarks/run.py).  SUNDIALS CVODES through CasADi (``solver="cvodes"``) needed 2.6x
+  the steps at 5x the error with restarts at the group boundaries, and its per-sample
+  restarts on e-skin noise cost 5x the time (docs/architecture.md).
 - A batch function integrates a chain of groups in one call; it is C compiled
   once per loop structure (:mod:`.compiler`): RODAS4 with the loop's generated
   right-hand side (:mod:`.rodas`), or CasADi's integrator chained by

@@ -23,13 +23,8 @@ of input samples:
   Rosenbrock method of order 4 with an embedded order-3 error estimate, in C with a
   sparse LU generated for the Jacobian's pattern; a one-step method restarts at a jump
   for free) calling the loop's generated right-hand side and Jacobian.
-  ``solver="rosenbrock"`` runs CasADi's own 8-stage Rosenbrock method of order 5
-  instead: at the same tolerance its lift error is 2.1e-6 N on the paper's gusts against
-  RODAS4's 2.2e-7 N, and 2.4e-8 N against 6.8e-8 N on the observer test, and it is 1.1
-  to 1.4 times slower, most of its step going to a sparse QR and eight solves
-  (benchmarks/run.py).  SUNDIALS CVODES through CasADi (``solver="cvodes"``) needed 2.6x
-  the steps at 5x the error with restarts at the group boundaries, and its per-sample
-  restarts on e-skin noise cost 5x the time (docs/architecture.md).
+  ``solver="rosenbrock"`` runs CasADi's 8-stage Rosenbrock method of order 5 and
+  ``solver="cvodes"`` SUNDIALS CVODES (docs/architecture.md; the README times them).
 - A batch function integrates a chain of groups in one call; it is C compiled
   once per loop structure (:mod:`.compiler`): RODAS4 with the loop's generated
   right-hand side (:mod:`.rodas`), or CasADi's integrator chained by

@@ -15,7 +15,10 @@ The method (Duff, Erisman & Reid, *Direct Methods for Sparse Matrices*, Oxford 1
   the remaining matrix have the smallest product, ties to the lowest index.  On the
   closed loop the factors hold 68 entries, where the dense ones hold 169, and the
   elimination needs 84 multiply-adds against about 650.  On the paper's gusts a run
-  took 13 % less time (5.4 against 6.3 ms, 1500 runs each).
+  took 13 % less time (5.4 against 6.3 ms, 1500 runs each).  Larger models gain more:
+  the closed loop with the variational equations of four parameter directions
+  (:mod:`.sensitivity`, 65 states) needs 922 multiply-adds against about 91,500, and its
+  gust run took 54 against 85 ms.
 - **Threshold pivoting** (Sec. 5.4).  A pivot is accepted only if it is at least
   :data:`THRESHOLD` times the largest entry below it in its column of the remaining
   matrix, so no multiplier exceeds 1 / THRESHOLD (partial pivoting bounds them by 1).  A

@@ -49,7 +49,10 @@ def sensitivity_model(lm: LoopModel, k: int) -> LoopModel:
         States ``[x, S_1, ..., S_k]`` (each S_j of the loop's size), outputs
         ``[y, dy/ds_1, ..., dy/ds_k]``, parameters ``[p, v_1, ..., v_k]``
         (``v_j`` of the loop's parameter size; zero by default).  Its
-        ``signals`` are the loop's own.
+        ``signals`` are the loop's own.  Its state ``scales`` are the loop's,
+        repeated for each S_j (the size of a sensitivity to a direction of unit
+        size); a caller that knows its directions' sizes passes better ones to
+        the integration, as :class:`wingctl.calibrate.bench.BenchPlant` does.
 
     Examples
     --------
@@ -66,7 +69,7 @@ def sensitivity_model(lm: LoopModel, k: int) -> LoopModel:
     V = ca.SX.sym("V", npar, k)
     dS = [ca.jtimes(lm.dx, lm.x, S[:, j]) + ca.jtimes(lm.dx, lm.p, V[:, j]) for j in range(k)]
     dY = [ca.jtimes(lm.y, lm.x, S[:, j]) + ca.jtimes(lm.y, lm.p, V[:, j]) for j in range(k)]
-    return dataclasses.replace(
+    out = dataclasses.replace(
         lm,
         x=ca.vertcat(lm.x, ca.vec(S)),
         p=ca.vertcat(lm.p, ca.vec(V)),
@@ -76,6 +79,10 @@ def sensitivity_model(lm: LoopModel, k: int) -> LoopModel:
         p0=np.r_[lm.p0, np.zeros(npar * k)],
         _cache={},
     )
+    scales = np.tile(lm.scales, k + 1)
+    scales.flags.writeable = False
+    out.derived("scales", lambda _: scales)  # the blocks declare the loop's states only
+    return out
 
 
 def steady_sensitivity(

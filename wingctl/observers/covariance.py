@@ -149,8 +149,7 @@ def smallest_covariance_eigenvalue(s: np.ndarray, stride: int = 32) -> tuple[flo
 def _screened_minimum(s: np.ndarray, stride: int) -> tuple[float, int]:
     """The core of :func:`smallest_eigenvalue`, on the unique entries ``s`` (N, k)."""
     N = s.shape[0]
-    i, j = triangle(covariance_size(s.shape[1]))
-    weights = np.where(i == j, 1.0, 2.0)
+    weights = _frobenius_weights(covariance_size(s.shape[1]))
     anchors = np.arange(0, N, stride)
     lam_a = np.linalg.eigvalsh(covariance_from_states(s[anchors]))[:, 0]
     # each matrix against its nearest anchor
@@ -171,6 +170,15 @@ def _screened_minimum(s: np.ndarray, stride: int) -> tuple[float, int]:
     idx, lam = idx[order], lam[order]
     k = int(np.argmin(lam))
     return float(lam[k]), int(idx[k])
+
+
+@lru_cache(maxsize=16)
+def _frobenius_weights(n: int) -> np.ndarray:
+    """Multiplicity of each unique entry in the Frobenius norm: 1 on the diagonal, 2 off it."""
+    i, j = triangle(n)
+    w = np.where(i == j, 1.0, 2.0)
+    w.flags.writeable = False
+    return w
 
 
 @lru_cache(maxsize=16)
@@ -198,10 +206,9 @@ def _certainly_above(s: np.ndarray, mu: float) -> np.ndarray:
     n = covariance_size(s.shape[1])
     pos = _positions(n)
     diag = pos[np.arange(n), np.arange(n)]
-    i, j = triangle(n)
     A = s.T.copy()  # one row per entry: each operation below acts on all N matrices
     A[diag] -= mu
-    delta = 8.0 * n * n * np.finfo(float).eps * np.sqrt(np.where(i == j, 1.0, 2.0) @ (A * A))
+    delta = 8.0 * n * n * np.finfo(float).eps * np.sqrt(_frobenius_weights(n) @ (A * A))
     A[diag] -= delta
     ok = np.ones(s.shape[0], bool)
     for k in range(n):

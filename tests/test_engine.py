@@ -48,7 +48,7 @@ def test_constant_stretches_become_affine_groups_and_curves_piecewise_ones():
             assert size == 256 and not inner.any()  # no slope change inside
         else:
             assert size in (1, 4, 16)
-    assert [g[:2] for g in groups if g[2]] == [(0, 256)]  # 256..400 does not hold another
+    assert groups[groups[:, 2] == 1, :2].tolist() == [[0, 256]]  # 256..400 holds no other
 
 
 def test_groups_end_at_jumps_whatever_the_input():

@@ -21,6 +21,7 @@ The cache lives in ``$WINGCTL_CACHE``, else ``$XDG_CACHE_HOME/wingctl``, else
 
 from __future__ import annotations
 
+import ctypes
 import hashlib
 import os
 import platform
@@ -90,11 +91,13 @@ def _processor() -> str:
 class CUnit:
     """A library of its own: CasADi functions generated as C, followed by hand-written C
     (``code``) that calls them and exports the functions ``exports`` with CasADi's
-    external-function interface (e.g. :mod:`.rodas`'s integrator)."""
+    external-function interface, and plain C functions ``symbols`` loaded with ``ctypes``
+    (e.g. :mod:`.rodas`'s integrator, whose arrays have the run's sizes)."""
 
     functions: tuple[ca.Function, ...]
     code: str
     exports: tuple[str, ...]
+    symbols: tuple[str, ...] = ()
 
 
 #: Put before every generated source: C99's fmax and fmin inline.  GCC calls libm's for
@@ -153,8 +156,9 @@ def compile_functions(
     Returns
     -------
     (list of casadi.Function, bool)
-        The loaded functions in the same order, then each unit's exports, and whether
-        they are compiled (without a compiler: ``functions`` alone, False).
+        The loaded functions in the same order, then each unit's exports and its
+        symbols (``ctypes`` functions, without argument types), and whether they are
+        compiled (without a compiler: ``functions`` alone, False).
 
     Raises
     ------
@@ -167,7 +171,7 @@ def compile_functions(
         return list(functions), False
     groups = _partition(len(functions), os.cpu_count() or 1) if functions else []
     plans = [([functions[i] for i in group], "", None) for group in groups]
-    plans += [(list(u.functions), u.code, u.exports) for u in units]
+    plans += [(list(u.functions), u.code, u.exports + u.symbols) for u in units]
     libs, jobs = [], []
     with tempfile.TemporaryDirectory(dir=cache_dir()) as d:
         for members, code, exports in plans:
@@ -200,4 +204,7 @@ def compile_functions(
             loaded[i] = ca.external(functions[i].name(), str(lib))
     for u, lib in zip(units, libs[len(groups) :], strict=True):
         loaded += [ca.external(e, str(lib)) for e in u.exports]
+        if u.symbols:
+            so = ctypes.CDLL(str(lib))
+            loaded += [getattr(so, sym) for sym in u.symbols]
     return loaded, True

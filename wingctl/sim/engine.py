@@ -25,12 +25,14 @@ of input samples:
   for free) calling the loop's generated right-hand side and Jacobian.
   ``solver="rosenbrock"`` runs CasADi's 8-stage Rosenbrock method of order 5 and
   ``solver="cvodes"`` SUNDIALS CVODES (docs/architecture.md; the README times them).
-- A batch function integrates a chain of groups in one call; it is C compiled
-  once per loop structure (:mod:`.compiler`): RODAS4 with the loop's generated
-  right-hand side (:mod:`.rodas`), or CasADi's integrator chained by
-  ``mapaccum`` (:mod:`.group_function`).  The block parameters and the state
-  scaling are run-time arguments, so one compiled loop serves every parameter
-  set (Monte Carlo) and tolerance scaling.
+- The integration is C compiled once per loop structure (:mod:`.compiler`).  RODAS4
+  is one plain C function that integrates a list of groups on the run's own arrays
+  (:mod:`.run_call`: no per-group copies).
+  CasADi's integrators are batch functions that integrate a chain of groups, each
+  with its controls copied out, per call (``mapaccum``, :mod:`.group_function`,
+  :mod:`.batch_call`).  The block parameters and the state scaling are run-time
+  arguments, so one compiled loop serves every parameter set (Monte Carlo) and
+  tolerance scaling.
 
 The first Simulator of a process asks glibc to keep 16 MiB of freed heap
 (:mod:`.memory`): without it a 60 s run spends a third of its time faulting in
@@ -59,21 +61,20 @@ import numpy as np
 
 from ..errors import SimulationError
 from ..system.compose import LoopModel
-from .batch_call import BatchCall
+from .batch_call import BatchCall, integrate_batches
 from .compiler import compile_functions, compiler
 from .group_function import (
     MAX_STEPS,
     batch_function,
-    controls_per_group,
     packed_parameters,
     padding_controls,
 )
 from .memory import keep_heap_pad
 from .rodas import rodas_unit
+from .run_call import RunCall
 from .samples import (
     JUMP_TOL,
-    affine_kinks,
-    batch_calls,
+    breaks,
     interval_masks,
     jump_samples,
     masks_of,
@@ -123,7 +124,8 @@ class Trajectory:
     valid : ndarray (noutputs, N+1)
         1 where the output is defined, 0 where a dropped sample makes it missing.
     stats : dict
-        ``groups`` integrated (``affine_groups`` of them affine), batch ``calls``,
+        ``groups`` integrated (``affine_groups`` of them affine), ``calls`` of the
+        compiled functions (RODAS4's run function, or CasADi's batch functions),
         ``compiled``.
     """
 
@@ -155,19 +157,20 @@ class _Request:
 
 
 @lru_cache(maxsize=32)
-def _functions(req: _Request) -> tuple[list[ca.Function], bool]:
-    """The batch functions of a request and the output function, compiled (a memo: a study
-    that builds many loops of one structure, e.g. a report's 43, generates the C once per
-    process; the disk cache already spares the compiler)."""
+def _functions(req: _Request) -> tuple[list, bool, object]:
+    """The batch functions of a request (none for RODAS4 in C), the output function, whether
+    they are compiled, and RODAS4's run function or None (a memo: a study that builds many
+    loops of one structure, e.g. a report's 43, generates the C once per process; the disk
+    cache already spares the compiler)."""
     model, req.model = req.model, None  # the memo keeps the key, not the first loop
     sizes = [_BATCH.get(key, _BATCH_DEFAULT) for key in req.keys]
     signals = model.function("signals").map("signals_batch", "serial", _EVAL_BATCH, [3], [])
     solver = req.solver
     if solver == "rodas4":
         if req.compile and compiler() is not None:
-            unit = rodas_unit(model, req.keys, sizes, req.rtol)
-            fns, compiled = compile_functions([signals], "wingctl_loop", [unit])
-            return fns[1:] + fns[:1], compiled
+            unit = rodas_unit(model, req.rtol, DIVERGENCE_BOUND)
+            (signals, run), compiled = compile_functions([signals], "wingctl_loop", [unit])
+            return [signals], compiled, run
         solver = "rosenbrock"  # no C compiler: CasADi's, in its virtual machine
     fns = [
         batch_function(model, G, affine, req.rtol, solver, size)
@@ -175,8 +178,8 @@ def _functions(req: _Request) -> tuple[list[ca.Function], bool]:
     ]
     fns.append(signals)
     if req.compile and solver == "rosenbrock":
-        return compile_functions(fns, "wingctl_loop")
-    return fns, False
+        return (*compile_functions(fns, "wingctl_loop"), None)
+    return fns, False, None
 
 
 class Simulator:
@@ -231,27 +234,30 @@ class Simulator:
         self.nm = int(model.m.numel())
         shapes = sorted({1, max(1, group // 4), group})
         keys = [(G, False) for G in shapes] + [(G, True) for G in _AFFINE if G > group]
-        loaded, self.compiled = _functions(_Request(model, self.rtol, solver, keys, compile))
+        req = _Request(model, self.rtol, solver, keys, compile)
+        loaded, self.compiled, run = _functions(req)
         fallback = solver == "rodas4" and not self.compiled
         self.method = "rosenbrock (rodas4 needs a C compiler)" if fallback else solver
         ny = int(model.y.numel())
-        self._shapes = {
-            key: BatchCall(
-                key[0],
-                f,
-                _BATCH.get(key, _BATCH_DEFAULT),
-                padding_controls(model, key[0]),
-                self.n,
-                ny,
-            )
-            for key, f in zip(keys, loaded[: len(keys)], strict=True)
-        }
-        self._signals = loaded[len(keys)]
+        self._keys = keys
+        self._run = None if run is None else RunCall(run, self.n, max(G for G, _ in keys))
+        self._shapes = (
+            {
+                key: BatchCall(
+                    key[0],
+                    f,
+                    _BATCH.get(key, _BATCH_DEFAULT),
+                    padding_controls(model, key[0]),
+                    self.n,
+                    ny,
+                )
+                for key, f in zip(keys, loaded[:-1], strict=True)
+            }
+            if run is None
+            else {}
+        )
+        self._signals = loaded[-1]
         self.group = group
-
-    # -- construction ----------------------------------------------------------------
-    def _n_ctrl(self, G: int) -> int:
-        return controls_per_group(self.model, G)
 
     # -- running ---------------------------------------------------------------------
     def integrate(
@@ -293,10 +299,10 @@ class Simulator:
         Raises
         ------
         SimulationError
-            The integrator failed (with the time span of the failed call), or a
-            state diverged (beyond 1e9 times its typical size, or not finite; with
-            the first sample time where one did, the run stopping at the end of the
-            batch of groups where the last state did).
+            The integrator failed (with the time span of the failed group, or of the
+            failed batch of groups for CasADi's integrators), or a state diverged
+            (beyond 1e9 times its typical size, or not finite; with the first sample
+            time where one did).
         """
         lm = self.model
         p = lm.p0 if params is None else np.asarray(params, dtype=float)
@@ -312,57 +318,36 @@ class Simulator:
         X[:, 0] = x0
         y0, v0 = lm.numeric("g")(x0, U[:, 0], M[:, 0], p)
         Y[:, 0], V[:, 0] = np.asarray(y0).ravel(), np.asarray(v0).ravel()
-        pw = tuple(G for G, affine in self._shapes if not affine)
-        af = tuple(G for G, affine in self._shapes if affine)
-        groups = sample_groups(jump_samples(t, U, Mi), pw, affine_kinks(U), af)
+        pw = tuple(G for G, affine in self._keys if not affine)
+        af = tuple(G for G, affine in self._keys if affine)
+        jump, kink = breaks(t, U, Mi)
+        groups = sample_groups(jump, pw, kink, af)
         z = np.asarray(x0, dtype=float) / sig
-        # every group's controls, one array per shape, built at once (a column per group)
-        keys = [g[1:] for g in groups]
-        first = np.fromiter((g[0] for g in groups), int, len(groups))
-        starts: dict[tuple[int, bool], list[int]] = {}
-        for k, key in enumerate(keys):
-            starts.setdefault(key, []).append(k)
-        ctrl = {
-            key: self._controls(t, U, Mi, M, first[ks], self._shapes[key])
-            for key, ks in starts.items()
-        }
-        used = dict.fromkeys(starts, 0)
-        calls = 0
-        for i, j in batch_calls(keys, {key: s.size for key, s in self._shapes.items()}):
-            key = keys[i]
-            G, shape, n = key[0], self._shapes[key], j - i
-            C = ctrl[key][:, used[key] : used[key] + n]  # the call pads the rest
-            used[key] += n
-            lo, hi = int(first[i]), int(first[j - 1]) + G  # the batch's intervals
-            a, b = lo + 1, hi + 1  # its samples
-            try:  # the scaled states, checked and scaled in place after the loop
-                z = shape(z, C, pp, n, X[:, a:b], Y[:, a:b], V[:, a:b])
-            except RuntimeError as exc:
-                raise SimulationError(
-                    f"the {self.method} integrator failed between t = {t[lo]:.6g} and "
-                    f"{float(t[min(hi, N)]):.6g} s ({str(exc).splitlines()[-1][:200]})",
-                    float(t[lo]),
-                    name,
-                ) from None
-            calls += 1
-            if not np.abs(z).max() < DIVERGENCE_BOUND:  # NaN fails the test too
-                break  # the check of every sample below names the first
-        Xs = X[:, 1:b]  # the samples integrated, scaled
-        if not (Xs.max() < DIVERGENCE_BOUND and Xs.min() > -DIVERGENCE_BOUND):
-            bad = ~(np.abs(Xs) < DIVERGENCE_BOUND)
-            col = int(np.flatnonzero(bad.any(axis=0))[0])
-            j = int(np.flatnonzero(bad[:, col])[0])
+        if self._run is not None:
+            calls, fail = self._run(t, U, M, Mi, groups, z, pp, X, Y, V)
+        else:
+            calls, fail = integrate_batches(
+                self._shapes, t, U, M, Mi, groups, z, pp, sig, DIVERGENCE_BOUND, X, Y, V
+            )
+        if fail is not None and fail.kind == "diverged":
             labels = list(state_labels) if state_labels is not None else None
+            j = fail.b
             raise SimulationError(
                 f"state {labels[j] if labels else j!r} diverged (beyond "
                 f"{DIVERGENCE_BOUND:g} times its typical size {sig[j]:g}, or not finite)",
-                float(t[1 + col]),
+                float(t[fail.a]),
                 name,
             )
-        Xs *= sig[:, None]
+        if fail is not None:
+            raise SimulationError(
+                f"the {self.method} integrator failed between t = {t[fail.a]:.6g} and "
+                f"{float(t[fail.b]):.6g} s ({fail.text})",
+                float(t[fail.a]),
+                name,
+            )
         stats = {
             "groups": len(groups),
-            "affine_groups": sum(g[2] for g in groups),
+            "affine_groups": int(groups[:, 2].sum()),
             "calls": calls,
             "compiled": self.compiled,
         }
@@ -379,21 +364,3 @@ class Simulator:
             args = [np.pad(A[:, a:b], ((0, 0), (0, pad)), mode="edge") for A in (X, U, M)]
             out[:, a:b] = np.asarray(self._signals(*args, p))[:, : b - a]
         return out
-
-    def _controls(self, t, U, Mi, M, starts, shape: BatchCall) -> np.ndarray:
-        """Controls (n_ctrl, len(starts)) of the groups of one shape starting at
-        ``starts`` (layout in :mod:`.group_function`)."""
-        G, nu, nm = shape.G, self.nu, self.nm
-        ks = np.asarray(starts)
-        C = np.empty((shape.n_ctrl, ks.size))
-        C[0] = t[ks]
-        C[1] = t[ks + 1] - t[ks]
-        idx = ks[:, None] + np.arange(G + 1)[None, :]
-        # column-major (sample by sample), as the group function reshapes it
-        C[2 : 2 + nu * (G + 1)] = U[:, idx].transpose(1, 2, 0).reshape(ks.size, -1).T
-        if nm:
-            off = 2 + nu * (G + 1)
-            idm = ks[:, None] + np.arange(G)[None, :]
-            C[off : off + nm] = Mi[:, ks]
-            C[off + nm :] = M[:, idm + 1].transpose(1, 2, 0).reshape(ks.size, -1).T
-        return C

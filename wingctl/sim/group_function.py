@@ -66,7 +66,7 @@ def parameters_per_group(model: LoopModel) -> int:
 def packed_parameters(p: np.ndarray, sig: np.ndarray) -> np.ndarray:
     """A group's parameters pp = [p; sig; 1 / sig] (module notes)."""
     sig = np.asarray(sig, dtype=float)
-    return np.r_[np.asarray(p, dtype=float).ravel(), sig, 1.0 / sig]
+    return np.concatenate((np.asarray(p, dtype=float).ravel(), sig, 1.0 / sig))
 
 
 def _head(v, k: int):

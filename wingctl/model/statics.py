@@ -25,9 +25,11 @@ __all__ = [
     "UnreachableLiftError",
     "controlled_steady_state",
     "equilibrium_pressure",
+    "equilibrium_terms",
     "equilibrium_theta",
     "full_rejection_range",
     "lift_range",
+    "theta_from_terms",
     "trim",
 ]
 
@@ -63,10 +65,22 @@ def equilibrium_theta(P: ArrayLike, alpha: ArrayLike, params: WingParams) -> np.
     ndarray
         Curvature angle, rad.
     """
-    P, alpha = np.asarray(P, float), np.asarray(alpha, float)
-    nka = params.n_tubes * tube_stiffness(P, params)
-    num = nka * params.theta_nat - params.tau_alpha * alpha - params.tau_0
-    return num / (tail_stiffness(params) + nka + params.tau_theta)
+    alpha = np.asarray(alpha, float)
+    return theta_from_terms(equilibrium_terms(P, params), alpha, params)
+
+
+def equilibrium_terms(P: ArrayLike, params: WingParams) -> tuple[np.ndarray, np.ndarray]:
+    """The pressure's part of :func:`equilibrium_theta`: ``(n k_a theta_nat, k + n k_a +
+    tau_theta)`` at P (Pa), in N m and N m/rad (a study at fixed pressures keeps them)."""
+    nka = params.n_tubes * tube_stiffness(np.asarray(P, float), params)
+    return nka * params.theta_nat, tail_stiffness(params) + nka + params.tau_theta
+
+
+def theta_from_terms(terms, alpha: np.ndarray, params: WingParams) -> np.ndarray:
+    """:func:`equilibrium_theta` from :func:`equilibrium_terms`, rad (the same operations,
+    so the same bits)."""
+    top, den = terms
+    return (top - params.tau_alpha * alpha - params.tau_0) / den
 
 
 def _required_nka(theta: float, alpha: float, params: WingParams) -> float:

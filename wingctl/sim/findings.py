@@ -61,23 +61,24 @@ class BlockView:
         return self.loop_signals[name] if name in self.loop_signals else None
 
 
-def _intervals(t: np.ndarray, mask: np.ndarray) -> list[tuple[float, float]]:
-    """Contiguous runs of True in mask as (first time, last time)."""
+def _sample_weights(t: np.ndarray) -> np.ndarray:
+    """Time each sample stands for, s: half its two gaps (half its one gap at an end)."""
+    w = np.zeros_like(t)
+    if t.size >= 2:
+        d = np.diff(t)
+        w[0], w[-1] = d[0] / 2, d[-1] / 2
+        w[1:-1] = (d[:-1] + d[1:]) / 2
+    return w
+
+
+def _runs(t: np.ndarray, w: np.ndarray, mask: np.ndarray) -> tuple[list, float]:
+    """Contiguous runs of True in mask as (first time, last time), and the time they cover,
+    s (the samples' weights ``w``, :func:`_sample_weights`)."""
     if not mask.any():
-        return []
-    edges = np.flatnonzero(np.diff(np.r_[0, mask.astype(np.int8), 0]))
-    return [(float(t[a]), float(t[b - 1])) for a, b in zip(edges[::2], edges[1::2], strict=True)]
-
-
-def _duration(t: np.ndarray, mask: np.ndarray) -> float:
-    """Time covered by the samples in mask, s (each sample weighs half its two gaps)."""
-    if t.size < 2:
-        return 0.0
-    w = np.empty_like(t)
-    d = np.diff(t)
-    w[0], w[-1] = d[0] / 2, d[-1] / 2
-    w[1:-1] = (d[:-1] + d[1:]) / 2
-    return float(np.sum(w[mask]))
+        return [], 0.0
+    edges = np.flatnonzero(np.diff(np.concatenate(([0], mask.astype(np.int8), [0]))))
+    runs = [(float(t[a]), float(t[b - 1])) for a, b in zip(edges[::2], edges[1::2], strict=True)]
+    return runs, float(np.sum(w[mask]))
 
 
 def _fmt_intervals(iv: list[tuple[float, float]], most: int = 4) -> str:
@@ -178,11 +179,20 @@ def _rejection_range(F_ref: float, p) -> tuple[float, float]:
     return full_rejection_range(F_ref, p)
 
 
+@lru_cache(maxsize=64)
+def _limit_terms(p) -> tuple:
+    """:func:`~wingctl.model.statics.equilibrium_terms` at P_min and P_max, kept (as
+    above)."""
+    from ..model.statics import equilibrium_terms
+
+    return tuple(equilibrium_terms(P, p) for P in (p.P_min, p.P_max))
+
+
 def saturation_check(view: BlockView) -> list[Finding]:
     """The lift inversion's run check: was the lift reference reachable? (module notes)."""
     from ..blocks.wing import ALPHA_LIMIT
     from ..model.lift import lift_force
-    from ..model.statics import equilibrium_theta
+    from ..model.statics import theta_from_terms
 
     p = view.model.config
     F_ref = view.inputs["F_ref"]
@@ -191,17 +201,22 @@ def saturation_check(view: BlockView) -> list[Finding]:
     if p is None or alpha is None or P_cmd is None:
         return []
     t = view.t
-    F_at = [lift_force(equilibrium_theta(P, alpha, p), alpha, p) for P in (p.P_min, p.P_max)]
+    F_at = [lift_force(theta_from_terms(k, alpha, p), alpha, p) for k in _limit_terms(p)]
     F_lo, F_hi = np.minimum(*F_at), np.maximum(*F_at)
     tol = 1e-9  # N: a reference on the boundary is reachable (rounding of the fit)
     unreach = (F_ref < F_lo - tol) | (F_ref > F_hi + tol)
     sat = (P_cmd <= p.P_min) | (P_cmd >= p.P_max)
     ends = _reachable_lift(p)
+    w = _sample_weights(t)
+    (unreachable, unreachable_time), (saturated, saturated_time) = (
+        _runs(t, w, unreach),
+        _runs(t, w, sat),
+    )
     rep = SaturationReport(
-        unreachable=_intervals(t, unreach),
-        unreachable_time=_duration(t, unreach),
-        saturated=_intervals(t, sat),
-        saturated_time=_duration(t, sat),
+        unreachable=unreachable,
+        unreachable_time=unreachable_time,
+        saturated=saturated,
+        saturated_time=saturated_time,
         reachable_lift=(min(ends), max(ends)),
         P_limits=(p.P_min, p.P_max),
         F_ref_range=(float(F_ref.min()), float(F_ref.max())),

@@ -81,6 +81,8 @@ def attach_findings(r: Response, findings) -> None:
 
 def check_outputs(system, t, Y, U, lm) -> None:
     """A non-finite output that no dropped sample explains is an error."""
+    if np.isfinite(Y).all():  # the common case, at the cost of one pass
+        return
     dropped = np.zeros(t.size, bool)
     for name in lm.droppable if lm is not None else []:
         dropped |= np.isnan(U[list(system.input_labels).index(name)])

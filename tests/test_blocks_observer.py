@@ -182,3 +182,31 @@ def test_covariance_scales_fall_back_without_a_steady_covariance():
     with pytest.warns(wingctl.errors.CovarianceWarning):
         floored = wingctl.observer(Q=np.zeros(3))
     assert 1e-8 < floored.model.scales[3] < 1e-6
+
+
+def test_the_smallest_covariance_eigenvalue_is_computed_when_first_read(params):
+    """A run whose covariance an elimination certifies positive definite at every sample
+    keeps the smallest eigenvalue unread; read, it is the exact one (LAPACK's, at its
+    sample), also after a pickle round trip."""
+    import pickle
+    import warnings
+
+    from wingctl.blocks.signals import LazyMapping
+    from wingctl.observers.covariance import smallest_covariance_eigenvalue
+
+    loop = wingctl.closed_loop(params)
+    t = np.linspace(0.0, 4.0, 401)
+    alpha = np.where(t < 1.0, 0.0, 0.1)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # a healthy run: no warning of any kind
+        r = wingctl.simulate(loop, t, {"F_ref": params.F_ref, "alpha": alpha}, "trim")
+    (f,) = [f for f in r.findings if "min_covariance_eigenvalue" in f.data]
+    assert isinstance(f.data, LazyMapping) and not f.data._got  # not computed yet
+    labels = list(loop.state_labels)
+    names = [k for k in labels if k.startswith("observer_Sigma_")]
+    s = np.stack([r.states[labels.index(k)] for k in names], axis=1)
+    value, k = smallest_covariance_eigenvalue(s)
+    copy = pickle.loads(pickle.dumps(r))
+    assert r.min_covariance_eigenvalue == value > 0.0
+    assert f.data["min_covariance_eigenvalue"] == (value, float(t[k]))
+    assert copy.min_covariance_eigenvalue == value

@@ -9,7 +9,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["Finding", "Names", "Signal", "Symbols", "flatten_params"]
+__all__ = ["Finding", "LazyMapping", "Names", "Signal", "Symbols", "flatten_params"]
 
 
 @dataclass(frozen=True)
@@ -59,14 +59,47 @@ class Finding:
         The warning or exception class to raise.
     message : str
         One line, naming the quantity and the time.
-    data : dict
-        Details kept on the response (e.g. ``{"saturation": SaturationReport}``).
+    data : Mapping
+        Details kept on the response (e.g. ``{"saturation": SaturationReport}``); a
+        :class:`LazyMapping` computes a detail when it is first read.
     """
 
     kind: str
     category: type
     message: str
-    data: dict = field(default_factory=dict)
+    data: Mapping = field(default_factory=dict)
+
+
+class LazyMapping(Mapping):
+    """A read-only mapping whose values are computed on first access, once each.
+
+    Parameters
+    ----------
+    keys : iterable of str
+        The keys (``in`` and iteration know them without computing anything).
+    fetch : callable
+        ``fetch(key)`` computes a key's value (picklable if the mapping must be).
+    """
+
+    def __init__(self, keys, fetch) -> None:
+        self._keys, self._fetch, self._got = list(keys), fetch, {}
+        self._set = frozenset(self._keys)
+
+    def __getitem__(self, key):
+        if key not in self._set:
+            raise KeyError(key)
+        if key not in self._got:
+            self._got[key] = self._fetch(key)
+        return self._got[key]
+
+    def __contains__(self, key) -> bool:
+        return key in self._set
+
+    def __iter__(self):
+        return iter(self._keys)
+
+    def __len__(self) -> int:
+        return len(self._keys)
 
 
 class Names:

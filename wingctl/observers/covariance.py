@@ -23,6 +23,7 @@ from ..errors import CovarianceWarning, ParameterError
 __all__ = [
     "DEFAULT_P0",
     "Q_FLOOR",
+    "certainly_positive_definite",
     "check_covariances",
     "covariance_from_states",
     "covariance_to_states",
@@ -189,6 +190,15 @@ def _positions(n: int) -> np.ndarray:
     pos[i, j] = pos[j, i] = np.arange(i.size)
     pos.flags.writeable = False
     return pos
+
+
+def certainly_positive_definite(s: np.ndarray) -> np.ndarray:
+    """Per symmetric matrix given by its unique entries ``s`` (N, n(n+1)/2), in the layout
+    of :func:`covariance_to_states`: True where it is positive definite for certain, in
+    exact arithmetic (an elimination with a margin above its rounding,
+    :func:`_certainly_above` with mu = 0).  False means not certified: the matrix may
+    still be positive definite, with an eigenvalue within rounding of zero."""
+    return _certainly_above(np.asarray(s, dtype=float), 0.0)
 
 
 def _certainly_above(s: np.ndarray, mu: float) -> np.ndarray:

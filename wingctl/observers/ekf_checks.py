@@ -7,10 +7,23 @@ import math
 import numpy as np
 
 from ..blocks.base import Finding
+from ..blocks.signals import LazyMapping
 from ..errors import CovarianceWarning, EstimateRangeWarning
-from .covariance import smallest_covariance_eigenvalue
+from .covariance import certainly_positive_definite, smallest_covariance_eigenvalue
 
 __all__ = ["alpha_range_check", "covariance_check"]
+
+
+class _SmallestEigenvalue:
+    """The smallest eigenvalue of the covariance along a run and its time, computed when
+    first read (picklable, unlike a closure)."""
+
+    def __init__(self, s: np.ndarray, t: np.ndarray) -> None:
+        self.s, self.t = s, t
+
+    def __call__(self, key: str = "") -> tuple[float, float]:
+        value, k = smallest_covariance_eigenvalue(self.s)
+        return value, float(self.t[k])
 
 
 def covariance_check(view) -> list[Finding]:
@@ -18,10 +31,17 @@ def covariance_check(view) -> list[Finding]:
 
     The response keeps ``min_covariance_eigenvalue`` (the smallest eigenvalue, in
     Sigma's units) and its time; a ``CovarianceWarning`` is issued if it is not > 0.
+    Where an elimination certifies every sample positive definite
+    (:func:`~.covariance.certainly_positive_definite`, a third of the cost), the exact
+    smallest eigenvalue is computed only when the response's value is first read.
     """
     names = view.model.info["covariance"]
-    value, k = smallest_covariance_eigenvalue(np.stack([view.states[c] for c in names], axis=1))
-    when = float(view.t[k])
+    s = np.stack([view.states[c] for c in names], axis=1)
+    smallest = _SmallestEigenvalue(s, view.t)
+    if certainly_positive_definite(s).all():
+        data = LazyMapping(["min_covariance_eigenvalue"], smallest)
+        return [Finding("info", CovarianceWarning, "", data)]
+    value, when = smallest()
     data = {"min_covariance_eigenvalue": (value, when)}
     if value > 0.0:
         return [Finding("info", CovarianceWarning, "", data)]

@@ -22,11 +22,11 @@ from __future__ import annotations
 
 import math
 import warnings
-from collections.abc import Mapping
 
 import casadi as ca
 import numpy as np
 
+from ..blocks.signals import LazyMapping
 from ..errors import ParameterError, SimulationError
 from ..system.compose import LoopModel
 from .findings import BlockView
@@ -157,26 +157,6 @@ class _Signals:
         return self._all
 
 
-class _Lazy(Mapping):
-    """A read-only mapping whose values are fetched on first access."""
-
-    def __init__(self, keys, fetch) -> None:
-        self._keys, self._fetch, self._got = list(keys), fetch, {}
-
-    def __getitem__(self, key):
-        if key not in self._keys:
-            raise KeyError(key)
-        if key not in self._got:
-            self._got[key] = self._fetch(key)
-        return self._got[key]
-
-    def __iter__(self):
-        return iter(self._keys)
-
-    def __len__(self) -> int:
-        return len(self._keys)
-
-
 def run_checks(lm: LoopModel, resp, X, U_clean, M, p, evaluate=None) -> list:
     """Run every block's checks on a finished run; issue warnings, raise errors.
 
@@ -219,9 +199,9 @@ def run_checks(lm: LoopModel, resp, X, U_clean, M, p, evaluate=None) -> list:
             model=bm,
             t=t,
             states=dict(zip(bm.state_names, X[a:c], strict=True)),
-            inputs=_Lazy(bm.input_names, lambda i, name=name: sig.get(f"{name}.{i}")),
-            outputs=_Lazy(bm.output_names, lambda o, name=name: sig.get(f"{name}.{o}")),
-            loop_signals=_Lazy(loop_keys, loop_signal),
+            inputs=LazyMapping(bm.input_names, lambda i, name=name: sig.get(f"{name}.{i}")),
+            outputs=LazyMapping(bm.output_names, lambda o, name=name: sig.get(f"{name}.{o}")),
+            loop_signals=LazyMapping(loop_keys, loop_signal),
         )
         for check in bm.checks:
             findings += check(view)

@@ -30,8 +30,26 @@ class Response(ct.TimeResponseData):
 
     findings: list
     saturation: Any
-    min_covariance_eigenvalue: float | None
     stats: dict
+
+    @property
+    def min_covariance_eigenvalue(self) -> float | None:
+        """Smallest eigenvalue of the observer's covariance along the run, in its units
+        (None without an observer), from the findings (computed when first read: see
+        :func:`wingctl.observers.ekf_checks.covariance_check`)."""
+        if not getattr(self, "_min_eig_known", False):
+            values = [
+                f.data["min_covariance_eigenvalue"][0]
+                for f in getattr(self, "findings", [])
+                if "min_covariance_eigenvalue" in f.data
+            ]
+            self._min_eig = min(values) if values else None
+            self._min_eig_known = True
+        return self._min_eig
+
+    @min_covariance_eigenvalue.setter
+    def min_covariance_eigenvalue(self, value: float | None) -> None:
+        self._min_eig, self._min_eig_known = value, True
 
     def signal(self, name: str) -> np.ndarray:
         """An input, output or state of the response by name."""
@@ -69,14 +87,10 @@ def attach_findings(r: Response, findings) -> None:
     smallest covariance eigenvalue)."""
     r.findings = list(findings)
     r.saturation = None
-    r.min_covariance_eigenvalue = None
+    r._min_eig_known = False  # the property reads the findings when asked
     for f in r.findings:
         if "saturation" in f.data:
             r.saturation = f.data["saturation"]
-        if "min_covariance_eigenvalue" in f.data:
-            v = f.data["min_covariance_eigenvalue"][0]
-            cur = r.min_covariance_eigenvalue
-            r.min_covariance_eigenvalue = v if cur is None else min(cur, v)
 
 
 def check_outputs(system, t, Y, U, lm) -> None:

@@ -50,8 +50,11 @@ class _Response:
         if n == 0:
             return np.full(w.shape, self.d)
         if self.modal:
+            z = 1j * w[:, None] - self.lam
+            if z.all():  # off the poles: no division by zero to silence (errstate costs)
+                return self.d + (self.r / z).sum(axis=1)
             with np.errstate(divide="ignore", invalid="ignore"):
-                return self.d + (self.r / (1j * w[:, None] - self.lam)).sum(axis=1)
+                return self.d + (self.r / z).sum(axis=1)
         M = 1j * w[:, None, None] * np.eye(n) - self.A
         X = np.linalg.solve(M, np.broadcast_to(self.B, (w.size, n, 1)))
         return (self.C @ X)[:, 0, 0] + self.d

@@ -30,6 +30,7 @@ python-control's own ``ct.linearize`` (central differences) agrees.
 from __future__ import annotations
 
 from collections.abc import Iterable, Mapping, Sequence
+from functools import lru_cache
 
 import control as ct
 import numpy as np
@@ -235,6 +236,7 @@ def select(
     *,
     reduce: bool = True,
     name: str | None = None,
+    sign: float = 1.0,
 ) -> ct.StateSpace:
     """The sub-system from ``inputs`` to ``outputs``, without its disconnected states.
 
@@ -257,26 +259,28 @@ def select(
         Remove the structurally disconnected states.
     name : str, optional
         Name of the result.
+    sign : {1.0, -1.0}
+        -1 returns the negated sub-system (C and D negated, exactly), e.g. a loop
+        transfer function L = -G, without a second system built.
 
     Returns
     -------
     control.StateSpace
         Named inputs, outputs and the kept states.
     """
+    if sign not in (1.0, -1.0):
+        raise ValueError(f"sign = {sign!r} must be 1 or -1")
     iu = _index(lin.input_labels, inputs, "input")
     iy = _index(lin.output_labels, outputs, "output")
     A, B, C, D = lin.A, lin.B[:, iu], lin.C[iy], lin.D[np.ix_(iy, iu)]
     keep = np.arange(A.shape[0])
     if reduce:
-        S = A != 0  # S[i, j]: state j drives state i
-        reach = _closure(S, np.any(B != 0, axis=1))
-        observe = _closure(S.T, np.any(C != 0, axis=0))
-        keep = np.flatnonzero(reach & observe)
+        keep = _connected(A != 0, np.any(B != 0, axis=1), np.any(C != 0, axis=0))
     return _named(
         A[np.ix_(keep, keep)],
         B[keep],
-        C[:, keep],
-        D,
+        sign * C[:, keep],
+        sign * D,
         inputs,
         outputs,
         [lin.state_labels[i] for i in keep],
@@ -284,11 +288,29 @@ def select(
     )
 
 
+def _connected(S: np.ndarray, driven: np.ndarray, seen: np.ndarray) -> np.ndarray:
+    """Indices of the states that the inputs reach (from ``driven``) and that reach the
+    outputs (to ``seen``) along S[i, j]: j drives i; kept per pattern (an envelope's
+    operating points share one)."""
+    return _connected_cached(S.shape[0], S.tobytes(), driven.tobytes(), seen.tobytes())
+
+
+@lru_cache(maxsize=256)
+def _connected_cached(n: int, S: bytes, driven: bytes, seen: bytes) -> np.ndarray:
+    M = np.frombuffer(S, dtype=bool).reshape(n, n)
+    reach = _closure(M, np.frombuffer(driven, dtype=bool).copy())
+    observe = _closure(M.T, np.frombuffer(seen, dtype=bool).copy())
+    keep = np.flatnonzero(reach & observe)
+    keep.flags.writeable = False
+    return keep
+
+
 def _closure(S: np.ndarray, seed: np.ndarray) -> np.ndarray:
     """States reachable from ``seed`` along edges j -> i where S[i, j]."""
+    W = S.astype(float)  # a matrix-vector product per sweep: S[:, mark].any(1) = W @ mark > 0
     mark = seed.copy()
     while True:
-        new = mark | np.any(S[:, mark], axis=1)
+        new = mark | (W @ mark > 0.0)
         if (new == mark).all():
             return mark
         mark = new

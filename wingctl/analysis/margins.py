@@ -130,11 +130,18 @@ def minimal_tf(
     (control.TransferFunction, list of complex)
         The minimal transfer function and the cancelled poles.
     """
+    T, cancelled, _ = _minimal_tf(sys, rtol)
+    return T, cancelled
+
+
+def _minimal_tf(sys: ct.StateSpace, rtol: float = 1e-6):
+    """:func:`minimal_tf`, and the poles of the realisation (eigenvalues of A)."""
     A, B, C, D = (np.asarray(m, dtype=float) for m in (sys.A, sys.B, sys.C, sys.D))
     n = A.shape[0]
     if n == 0:
-        return ct.tf([D[0, 0]], [1.0]), []
-    p = list(np.linalg.eigvals(A))
+        return ct.tf([D[0, 0]], [1.0]), [], np.zeros(0, complex)
+    poles = np.linalg.eigvals(A)
+    p = list(poles)
     M = np.block([[A, B], [C, D]])
     N = np.zeros_like(M)
     N[:n, :n] = np.eye(n)
@@ -153,7 +160,7 @@ def minimal_tf(
     G0 = complex(_Response(sys)([s0.imag])[0])
     k = G0 * np.prod([s0 - q for q in p]) / np.prod([s0 - z for z in zeros])
     num = (k * np.poly(kept_z)).real if kept_z else np.array([k.real])
-    return ct.tf(num, np.poly(kept_p).real), cancelled
+    return ct.tf(num, np.poly(kept_p).real), cancelled, poles
 
 
 def loop_margins(L: ct.StateSpace | ct.TransferFunction) -> Margins:
@@ -181,7 +188,7 @@ def loop_margins(L: ct.StateSpace | ct.TransferFunction) -> Margins:
     if isinstance(L, ct.TransferFunction):
         T, poles = L, L.poles()
     else:
-        T, poles = minimal_tf(L)[0], np.linalg.eigvals(L.A)
+        T, _, poles = _minimal_tf(L)
     gm, pm, sm, wpc, wgc, wms = (np.atleast_1d(v) for v in ct.stability_margins(T, True))
     if gm.size and np.isfinite(gm).any():
         with np.errstate(divide="ignore"):

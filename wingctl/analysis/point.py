@@ -40,19 +40,6 @@ __all__ = [
 ]
 
 
-def _negate(sys: ct.StateSpace, name: str) -> ct.StateSpace:
-    return ct.ss(
-        sys.A,
-        sys.B,
-        -sys.C,
-        -sys.D,
-        inputs=sys.input_labels,
-        outputs=sys.output_labels,
-        states=sys.state_labels,
-        name=name,
-    )
-
-
 def loop_transfer(lin: ct.StateSpace, at: str) -> ct.StateSpace:
     """The loop transfer function of a linearised torn loop, broken at ``at``.
 
@@ -76,8 +63,7 @@ def loop_transfer(lin: ct.StateSpace, at: str) -> ct.StateSpace:
     if at not in ("P_cmd", "theta_meas", "P_meas"):
         raise ValueError(f"at = {at!r}: the loop is broken at 'P_cmd', 'theta_meas' or 'P_meas'")
     others = [b for b in BREAKS if b != at]
-    G = select(close(lin, others), [f"{at}_in"], [at])
-    return _negate(G, f"L_{at}")
+    return select(close(lin, others), [f"{at}_in"], [at], name=f"L_{at}", sign=-1.0)
 
 
 def observer_error_dynamics(loop, op: OperatingPoint) -> tuple[np.ndarray, np.ndarray]:

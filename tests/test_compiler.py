@@ -81,3 +81,38 @@ def test_optimised_code_gives_the_same_bits_as_plain_O2(tmp_path, monkeypatch):
     engine._functions.cache_clear()
     assert os.listdir(tmp_path / "cache2") and os.listdir(tmp_path / "cache0")
     np.testing.assert_array_equal(runs[0], runs[1])
+
+
+def test_hand_written_code_is_compiled_apart_and_linked_with_the_functions_it_calls(
+    tmp_path, monkeypatch
+):
+    """A unit's hand-written C is a file of its own (compiled in parallel with the
+    generated one, each again with the plain flags where -march=native is refused) and
+    the two objects are linked into one library whose plain C symbol ctypes loads."""
+    script, log = _fake_cc(tmp_path, 'case "$*" in *-march=native*) exit 1;; esac')
+    monkeypatch.setenv("CC", str(script))
+    monkeypatch.setenv("WINGCTL_CACHE", str(tmp_path / "cache"))
+    monkeypatch.delenv("WINGCTL_NO_COMPILE", raising=False)
+    code = """
+CASADI_SYMBOL_EXPORT double t_twice_square(double v) {
+  const casadi_real x[2] = {v, 0.0};
+  casadi_real y[2];
+  const casadi_real* arg[1] = {x};
+  casadi_real* res[1] = {y};
+  if (square_fn(arg, res, 0, 0, 0)) return -1.0;
+  return 2.0 * y[0];
+}
+"""
+    unit = compiler.CUnit((_square(),), code, (), ("t_twice_square",))
+    (fn,), compiled = compiler.compile_functions([], "t", [unit])
+    assert compiled
+    import ctypes
+
+    fn.restype, fn.argtypes = ctypes.c_double, [ctypes.c_double]
+    assert fn(3.0) == 2.0 * (3.0 * 3.0 + 1.0)
+    calls = log.read_text().splitlines()
+    compiles = [c for c in calls if " -c " in f" {c} "]
+    assert len(compiles) == 4  # two files, each refused with -march=native, then plain
+    assert sum("-march=native" in c for c in compiles) == 2
+    (link,) = [c for c in calls if c.startswith("-shared")]
+    assert link.count(".o") == 2

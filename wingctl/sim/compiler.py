@@ -6,7 +6,10 @@ libraries, loaded back with ``casadi.external``.  The functions are split into a
 many libraries as the machine has cores, compiled in parallel: each library holds
 several functions, which share one copy of CasADi's integrator runtime in it (it
 is most of the source), so two libraries of two integrators compile in 2.2 s
-where four of one took 3.2 s on two cores (benchmarks/run.py, P6).  A library is
+where four of one took 3.2 s on two cores (benchmarks/run.py, P6).  Hand-written C
+(:class:`CUnit`, e.g. RODAS4's integrator) is a file of its own, compiled at the same
+time as the generated functions it calls and linked with them into one library: the
+integrator's file took longer to compile than the functions'.  A library is
 named after the SHA-256 of its source, the compiler flags, the processor and the
 CasADi version, so an unchanged loop is compiled once per machine; a changed block
 gives new source and a new library.  Libraries are written to a temporary name and
@@ -114,6 +117,24 @@ static inline double wg_fmin(double a, double b) { return (a <= b || b != b) ? a
 """
 
 
+#: What hand-written C compiled apart from the CasADi functions it calls needs of the
+#: generated file: its number types and export attribute (CasADi's own definitions).
+_DECLARATIONS = """#ifndef casadi_real
+#define casadi_real double
+#endif
+#ifndef casadi_int
+#define casadi_int long long int
+#endif
+#ifndef CASADI_SYMBOL_EXPORT
+#if defined(__GNUC__) && defined(GCC_HASCLASSVISIBILITY)
+#define CASADI_SYMBOL_EXPORT __attribute__((visibility("default")))
+#else
+#define CASADI_SYMBOL_EXPORT
+#endif
+#endif
+"""
+
+
 def _source(functions: Sequence[ca.Function], name: str, code: str = "") -> str:
     cg = ca.CodeGenerator(f"{name}.c", {"with_header": False})
     for f in functions:
@@ -121,6 +142,56 @@ def _source(functions: Sequence[ca.Function], name: str, code: str = "") -> str:
     with tempfile.TemporaryDirectory() as d:
         cg.generate(d + os.sep)
         return PROLOGUE + (Path(d) / f"{name}.c").read_text() + code
+
+
+def _sources(functions: Sequence[ca.Function], name: str, code: str) -> list[str]:
+    """The C files of one library: the generated functions, and the hand-written code (if
+    any) as a file of its own, with the functions' prototypes.  Two files compile in
+    parallel: RODAS4's integrator took longer to compile than the generated functions it
+    calls (which it calls through the library's symbol table either way)."""
+    if not code:
+        return [_source(functions, name)]
+    protos = "".join(
+        f"int {f.name()}(const casadi_real** arg, casadi_real** res, casadi_int* iw, "
+        "casadi_real* w, int mem);\n"
+        for f in functions
+    )
+    return [_source(functions, name), PROLOGUE + _DECLARATIONS + protos + code]
+
+
+class _Build:
+    """One library being compiled: each C file to an object (all at once, in parallel
+    with the other libraries' files), then linked; a single file is compiled and linked
+    in one step."""
+
+    def __init__(self, cc: str, files: list[Path], out: Path, lib: Path) -> None:
+        self.cc, self.files, self.out, self.lib = cc, files, out, lib
+        self.objs = [f.with_suffix(".o") for f in files] if len(files) > 1 else []
+        self.procs = [_start(self._command(i, native=True)) for i in range(len(files))]
+
+    def _command(self, i: int, native: bool) -> list[str]:
+        flags = [*FLAGS, *NATIVE] if native else list(FLAGS)
+        if not self.objs:
+            return [self.cc, *flags, str(self.files[0]), "-o", str(self.out), "-lm"]
+        flags = [f for f in flags if f != "-shared"]
+        return [self.cc, *flags, "-c", str(self.files[i]), "-o", str(self.objs[i])]
+
+    def finish(self) -> None:
+        """Wait for the compiler (again with the plain flags where it refused
+        :data:`NATIVE`), link, and move the library into the cache."""
+        for i, proc in enumerate(self.procs):
+            _, err = proc.communicate()
+            if proc.returncode != 0:  # a compiler without -march=native: the plain flags
+                proc = _start(self._command(i, native=False))
+                _, err = proc.communicate()
+            if proc.returncode != 0:
+                raise RuntimeError(f"the C compiler failed on {self.files[i].name}: {err[-2000:]}")
+        if self.objs:
+            link = _start([self.cc, "-shared", *map(str, self.objs), "-o", str(self.out), "-lm"])
+            _, err = link.communicate()
+            if link.returncode != 0:
+                raise RuntimeError(f"the linker failed on {self.out.name}: {err[-2000:]}")
+        os.replace(self.out, self.lib)
 
 
 def _partition(n: int, parts: int) -> list[list[int]]:
@@ -177,27 +248,21 @@ def compile_functions(
         for members, code, exports in plans:
             names = exports if exports is not None else [f.name() for f in members]
             stem = f"{name}_{'_'.join(names)}"[:120]
-            src = _source(members, stem, code)
+            srcs = _sources(members, stem, code)
             key = hashlib.sha256(
-                "\n".join([src, cc, *FLAGS, *NATIVE, _processor(), ca.__version__]).encode()
+                "\n".join([*srcs, cc, *FLAGS, *NATIVE, _processor(), ca.__version__]).encode()
             ).hexdigest()[:24]
             lib = cache_dir() / f"{stem}_{key}.so"
             libs.append(lib)
             if lib.exists():
                 continue
-            c_file = Path(d) / f"{stem}.c"
-            c_file.write_text(src)
-            out = Path(d) / lib.name
-            files = [str(c_file), "-o", str(out), "-lm"]
-            jobs.append((_start([cc, *FLAGS, *NATIVE, *files]), [cc, *FLAGS, *files], out, lib))
-        for proc, plain, out, lib in jobs:
-            _, err = proc.communicate()
-            if proc.returncode != 0:  # a compiler without -march=native: the plain flags
-                proc = _start(plain)
-                _, err = proc.communicate()
-            if proc.returncode != 0:
-                raise RuntimeError(f"the C compiler failed on {out.stem}.c: {err[-2000:]}")
-            os.replace(out, lib)
+            names = [lib.stem] if len(srcs) == 1 else [f"{lib.stem}_{i}" for i in range(len(srcs))]
+            files = [Path(d) / f"{n}.c" for n in names]
+            for f, src in zip(files, srcs, strict=True):
+                f.write_text(src)
+            jobs.append(_Build(cc, files, Path(d) / lib.name, lib))
+        for job in jobs:
+            job.finish()
     loaded: list[ca.Function | None] = [None] * len(functions)
     for group, lib in zip(groups, libs[: len(groups)], strict=True):
         for i in group:

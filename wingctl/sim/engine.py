@@ -102,6 +102,12 @@ DEFAULT_SOLVER = SOLVERS[0]
 _BATCH = {(1, False): 64, (256, True): 2}
 _BATCH_DEFAULT = 16
 
+
+def _batch_size(key: tuple[int, bool]) -> int:
+    """Groups per call of a CasADi batch function of one shape (:data:`_BATCH`)."""
+    return _BATCH.get(key, _BATCH_DEFAULT)
+
+
 #: Sizes of the affine groups (module notes), in intervals.
 _AFFINE = (256,)
 
@@ -163,7 +169,6 @@ def _functions(req: _Request) -> tuple[list, bool, object]:
     loops of one structure, e.g. a report's 43, generates the C once per process; the disk
     cache already spares the compiler)."""
     model, req.model = req.model, None  # the memo keeps the key, not the first loop
-    sizes = [_BATCH.get(key, _BATCH_DEFAULT) for key in req.keys]
     signals = model.function("signals").map("signals_batch", "serial", _EVAL_BATCH, [3], [])
     solver = req.solver
     if solver == "rodas4":
@@ -173,8 +178,8 @@ def _functions(req: _Request) -> tuple[list, bool, object]:
             return [signals], compiled, run
         solver = "rosenbrock"  # no C compiler: CasADi's, in its virtual machine
     fns = [
-        batch_function(model, G, affine, req.rtol, solver, size)
-        for (G, affine), size in zip(req.keys, sizes, strict=True)
+        batch_function(model, G, affine, req.rtol, solver, _batch_size((G, affine)))
+        for G, affine in req.keys
     ]
     fns.append(signals)
     if req.compile and solver == "rosenbrock":
@@ -246,7 +251,7 @@ class Simulator:
                 key: BatchCall(
                     key[0],
                     f,
-                    _BATCH.get(key, _BATCH_DEFAULT),
+                    _batch_size(key),
                     padding_controls(model, key[0]),
                     self.n,
                     ny,
